@@ -1,0 +1,82 @@
+"""The one frame-transform module (DESIGN.md section 2).
+
+Earth frame: NED (north, east, down), origin at still-water level.
+Body frame: origin amidships on the centreline at the waterline; x forward, y starboard, z down.
+Euler angles roll phi, pitch theta, yaw psi in the zyx convention (Fossen 2011, eq. 2.18):
+R = Rz(psi) Ry(theta) Rx(phi) maps body-frame vectors to the earth frame.
+
+All functions take and return plain numpy arrays; they are used by every physics module, the
+orchestrator's direct mode and the tests, so there is exactly one implementation of each.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+def rotation_body_to_earth(roll: float, pitch: float, yaw: float) -> np.ndarray:
+    """Rotation matrix R(phi, theta, psi): ``v_earth = R @ v_body`` (Fossen 2011, eq. 2.18)."""
+    cphi, sphi = math.cos(roll), math.sin(roll)
+    cth, sth = math.cos(pitch), math.sin(pitch)
+    cpsi, spsi = math.cos(yaw), math.sin(yaw)
+    return np.array(
+        (
+            (cpsi * cth, -spsi * cphi + cpsi * sth * sphi, spsi * sphi + cpsi * cphi * sth),
+            (spsi * cth, cpsi * cphi + sphi * sth * spsi, -cpsi * sphi + sth * spsi * cphi),
+            (-sth, cth * sphi, cth * cphi),
+        )
+    )
+
+
+def euler_rate_matrix(roll: float, pitch: float) -> np.ndarray:
+    """T(phi, theta) with ``d(phi, theta, psi)/dt = T @ (p, q, r)`` (Fossen 2011, eq. 2.29).
+
+    Singular at pitch = +-90 deg, which a floating ship never reaches; the caller guards.
+    """
+    cphi, sphi = math.cos(roll), math.sin(roll)
+    cth, tth = math.cos(pitch), math.tan(pitch)
+    return np.array(
+        (
+            (1.0, sphi * tth, cphi * tth),
+            (0.0, cphi, -sphi),
+            (0.0, sphi / cth, cphi / cth),
+        )
+    )
+
+
+def earth_to_body(rotation: np.ndarray, vector_earth: np.ndarray) -> np.ndarray:
+    """Express an earth-frame vector in the body frame (``R.T @ v``)."""
+    return rotation.T @ vector_earth
+
+
+def body_to_earth(rotation: np.ndarray, vector_body: np.ndarray) -> np.ndarray:
+    """Express a body-frame vector in the earth frame (``R @ v``)."""
+    return rotation @ vector_body
+
+
+def earth_point_to_body(
+    rotation: np.ndarray, origin_earth: np.ndarray, point_earth: np.ndarray
+) -> np.ndarray:
+    """Body-frame coordinates of an earth-frame point, given the body origin in the earth frame."""
+    return rotation.T @ (point_earth - origin_earth)
+
+
+def body_point_to_earth(
+    rotation: np.ndarray, origin_earth: np.ndarray, point_body: np.ndarray
+) -> np.ndarray:
+    """Earth-frame coordinates of a body-frame point."""
+    return origin_earth + rotation @ point_body
+
+
+def point_velocity(
+    linear_velocity: np.ndarray, angular_velocity: np.ndarray, point: np.ndarray
+) -> np.ndarray:
+    """Velocity of a rigid-body material point: v + omega x r (all in the same frame)."""
+    return linear_velocity + np.cross(angular_velocity, point)
+
+
+def moment_about_origin(point: np.ndarray, force: np.ndarray) -> np.ndarray:
+    """Moment about the frame origin of ``force`` applied at ``point``: r x F."""
+    return np.cross(point, force)

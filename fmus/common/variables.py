@@ -1,0 +1,175 @@
+"""FMI-free description of a model's variables: name, causality, unit, start, allowed range.
+
+Each model package declares its ports and parameters once, as a tuple of ``Variable``; the
+FMU adapter turns that tuple into FMI variables and a modelDescription, and the orchestrator's
+direct mode validates the very same parameter values with ``check_parameters``. So a bound
+is written in exactly one place and both paths reject the same bad input with the same words.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+from fmus.common.units import unit_definition
+
+Causality = Literal["parameter", "input", "output"]
+VariableType = Literal["Real", "Integer", "Boolean", "String"]
+
+
+class ParameterError(ValueError):
+    """A parameter value outside its allowed range; the message names both."""
+
+    def __init__(self, name: str, value: Any, allowed: str, unit: str | None = None) -> None:
+        self.name = name
+        self.value = value
+        self.allowed = allowed
+        unit_text = f" {unit}" if unit and unit != "1" else ""
+        super().__init__(f"parameter '{name}' = {value!r}{unit_text} is invalid: allowed {allowed}")
+
+
+@dataclass(frozen=True)
+class Variable:
+    """One FMU variable as the physics sees it.
+
+    ``minimum``/``maximum`` are the allowed range of a parameter (checked at initialisation)
+    and are written as min/max into the modelDescription. ``auto`` marks a Real parameter
+    whose NaN start means "derive from the main particulars" (documented in its description).
+    """
+
+    name: str
+    causality: Causality
+    description: str
+    start: Any = 0.0
+    unit: str = "1"
+    type: VariableType = "Real"
+    minimum: float | None = None
+    maximum: float | None = None
+    min_exclusive: bool = False
+    max_exclusive: bool = False
+    choices: tuple[str, ...] = field(default_factory=tuple)
+    auto: bool = False
+
+    def __post_init__(self) -> None:
+        if self.type == "Real":
+            unit_definition(self.unit)  # raises on an unknown unit
+        if not self.description:
+            raise ValueError(f"variable {self.name!r} needs a description")
+
+    @property
+    def variability(self) -> str:
+        if self.causality == "parameter":
+            return "fixed"
+        return "continuous" if self.type == "Real" else "discrete"
+
+    def allowed_text(self) -> str:
+        """Human-readable allowed range, e.g. ``(0, inf) kg``."""
+        if self.choices:
+            return "one of " + ", ".join(repr(c) for c in self.choices)
+        if self.type == "Boolean":
+            return "true or false"
+        if self.type == "String":
+            return "a string"
+        lo = "-inf" if self.minimum is None else f"{self.minimum:g}"
+        hi = "inf" if self.maximum is None else f"{self.maximum:g}"
+        left = "(" if self.minimum is None or self.min_exclusive else "["
+        right = ")" if self.maximum is None or self.max_exclusive else "]"
+        unit = "" if self.unit == "1" else f" {self.unit}"
+        auto = " or NaN (derived from the main particulars)" if self.auto else ""
+        return f"{left}{lo}, {hi}{right}{unit}{auto}"
+
+    def check(self, value: Any) -> None:
+        """Raise ``ParameterError`` unless ``value`` is allowed for this variable."""
+        if self.type == "Real":
+            try:
+                x = float(value)
+            except (TypeError, ValueError):
+                raise ParameterError(self.name, value, self.allowed_text(), self.unit) from None
+            if math.isnan(x):
+                if self.auto:
+                    return
+                raise ParameterError(self.name, value, self.allowed_text(), self.unit)
+            if math.isinf(x) and (self.minimum is not None or self.maximum is not None):
+                raise ParameterError(self.name, value, self.allowed_text(), self.unit)
+            if math.isinf(x):
+                raise ParameterError(self.name, value, "a finite number", self.unit)
+            if self.minimum is not None and (
+                x < self.minimum or (self.min_exclusive and x == self.minimum)
+            ):
+                raise ParameterError(self.name, value, self.allowed_text(), self.unit)
+            if self.maximum is not None and (
+                x > self.maximum or (self.max_exclusive and x == self.maximum)
+            ):
+                raise ParameterError(self.name, value, self.allowed_text(), self.unit)
+        elif self.type == "Integer":
+            if isinstance(value, bool) or int(value) != value:
+                raise ParameterError(self.name, value, "an integer")
+            if self.minimum is not None and value < self.minimum:
+                raise ParameterError(self.name, value, self.allowed_text())
+            if self.maximum is not None and value > self.maximum:
+                raise ParameterError(self.name, value, self.allowed_text())
+        elif self.type == "String":
+            if not isinstance(value, str):
+                raise ParameterError(self.name, value, "a string")
+            if self.choices and value not in self.choices:
+                raise ParameterError(self.name, value, self.allowed_text())
+
+
+def parameter(name: str, start: Any, unit: str, description: str, **kwargs: Any) -> Variable:
+    """A fixed parameter; type inferred from ``start`` unless given."""
+    if "type" not in kwargs:
+        if isinstance(start, bool):
+            kwargs["type"] = "Boolean"
+        elif isinstance(start, str):
+            kwargs["type"] = "String"
+        elif isinstance(start, int):
+            kwargs["type"] = "Integer"
+    return Variable(name, "parameter", description, start=start, unit=unit, **kwargs)
+
+
+def real_input(name: str, unit: str, description: str, start: float = 0.0) -> Variable:
+    return Variable(name, "input", description, start=start, unit=unit)
+
+
+def real_output(name: str, unit: str, description: str) -> Variable:
+    return Variable(name, "output", description, start=0.0, unit=unit)
+
+
+def boolean_input(name: str, description: str) -> Variable:
+    return Variable(name, "input", description, start=False, type="Boolean")
+
+
+def boolean_output(name: str, description: str) -> Variable:
+    return Variable(name, "output", description, start=False, type="Boolean")
+
+
+def parameters_of(variables: Iterable[Variable]) -> tuple[Variable, ...]:
+    return tuple(v for v in variables if v.causality == "parameter")
+
+
+def default_parameters(variables: Iterable[Variable]) -> dict[str, Any]:
+    """Parameter name -> start value."""
+    return {v.name: v.start for v in parameters_of(variables)}
+
+
+def check_parameters(
+    variables: Iterable[Variable], values: Mapping[str, Any], *, allow_unknown: bool = False
+) -> dict[str, Any]:
+    """Complete ``values`` with defaults and check every parameter's range.
+
+    Returns the complete parameter dictionary. Raises ``ParameterError`` for a value out of
+    range and ``KeyError`` (naming the allowed names) for an unknown name.
+    """
+    specs = {v.name: v for v in parameters_of(variables)}
+    if not allow_unknown:
+        unknown = sorted(set(values) - set(specs))
+        if unknown:
+            raise KeyError(
+                f"unknown parameter(s) {', '.join(unknown)}; allowed: {', '.join(sorted(specs))}"
+            )
+    complete = {name: values.get(name, spec.start) for name, spec in specs.items()}
+    for name, spec in specs.items():
+        spec.check(complete[name])
+    return complete

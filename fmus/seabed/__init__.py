@@ -1,0 +1,1 @@
+"""Seabed FMU physics: hull panel mesh, rock contact search, soft sea bed (FMI-free)."""

@@ -1,0 +1,283 @@
+"""Empirical hydrodynamic coefficients of the ShipDynamics model (DESIGN.md section 3.1).
+
+FMI-free. ``derive_coefficients(parameters)`` turns the checked parameter dictionary into every
+dimensional constant the equations of motion need (docs/theory_ship_dynamics.md gives each
+formula, its assumptions and its source). A NaN parameter means "derive from the particulars";
+any other value overrides the empirical estimate.
+
+Nothing here or in the force model divides by the ship speed: speed-dependent forces are written
+as products (Clarke: 0.5 rho L^2 Y'_v U v; resistance: k u|u|; rudder: U_R (u_R sin d - v_R cos d)),
+so they stay finite when the ship stops during a grounding.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+from fmus.common.constants import GRAVITY, SEAWATER_KINEMATIC_VISCOSITY
+from fmus.common.variables import ParameterError
+
+#: Gauss-Legendre nodes/weights on [-1, 1] for the cross-flow drag integral over the length
+_GAUSS_NODES = (
+    -0.9324695142031521, -0.6612093864662645, -0.2386191860831969,
+    0.2386191860831969, 0.6612093864662645, 0.9324695142031521,
+)  # fmt: skip
+_GAUSS_WEIGHTS = (
+    0.1713244923791704, 0.3607615730481386, 0.4679139345726910,
+    0.4679139345726910, 0.3607615730481386, 0.1713244923791704,
+)  # fmt: skip
+
+
+def _pick(value: float, default: float) -> float:
+    """The parameter value, or ``default`` where the parameter is NaN (auto)."""
+    return default if math.isnan(value) else float(value)
+
+
+def popov_added_mass_ratios(
+    length: float, breadth: float, draught: float, cb: float, cwp: float
+) -> tuple[float, float, float, float, float, float]:
+    """Popov et al. (1969) added-mass ratios (surge, sway, heave, roll, pitch, yaw), as quoted
+    by Yu, Liu & Amdahl, eq. 7. Surge is 0 in Popov; see ``soeding_surge_added_mass``."""
+    return (
+        0.0,
+        2.0 * draught / breadth,
+        (2.0 / 3.0) * breadth * cwp**2 / (draught * cb * (1.0 + cwp)),
+        0.25,
+        breadth / (draught * (3.0 - 2.0 * cwp) * (3.0 - cwp)),
+        0.3 + 0.05 * length / breadth,
+    )
+
+
+def soeding_surge_added_mass(rho: float, volume: float, length: float) -> float:
+    """Surge added mass A11 = 2.7 rho V^(5/3) / L^2 [kg] (Soeding 1982)."""
+    return 2.7 * rho * volume ** (5.0 / 3.0) / length**2
+
+
+def clarke_derivatives(
+    length: float, breadth: float, draught: float, cb: float
+) -> dict[str, float]:
+    """Clarke, Gedling & Hine (1983) linear manoeuvring derivatives (non-dimensional)."""
+    s = math.pi * (draught / length) ** 2
+    b_l = breadth / length
+    b_t = breadth / draught
+    return {
+        "y_vdot": -s * (1.0 + 0.16 * cb * b_t - 5.1 * b_l**2),
+        "y_rdot": -s * (0.67 * b_l - 0.0033 * b_t**2),
+        "n_vdot": -s * (1.1 * b_l - 0.041 * b_t),
+        "n_rdot": -s * (1.0 / 12.0 + 0.017 * cb * b_t - 0.33 * b_l),
+        "y_v": -s * (1.0 + 0.4 * cb * b_t),
+        "y_r": -s * (-0.5 + 2.2 * b_l - 0.08 * b_t),
+        "n_v": -s * (0.5 + 2.4 * draught / length),
+        "n_r": -s * (0.25 + 0.039 * b_t - 0.56 * b_l),
+    }
+
+
+def ittc57_friction(reynolds: float) -> float:
+    """ITTC-1957 model-ship correlation line C_F = 0.075 / (log10 Re - 2)^2."""
+    return 0.075 / (math.log10(reynolds) - 2.0) ** 2
+
+
+def watanabe_form_factor(length: float, breadth: float, draught: float, cb: float) -> float:
+    """Form factor k = -0.095 + 25.6 C_B / ((L/B)^2 sqrt(B/T)) (Watanabe, as given in
+    Molland, Turnock & Hudson 2011, Ship Resistance and Propulsion, section 4.4)."""
+    return -0.095 + 25.6 * cb / ((length / breadth) ** 2 * math.sqrt(breadth / draught))
+
+
+def fujii_lift_slope(aspect_ratio: float) -> float:
+    """Rudder normal-force slope f_a = 6.13 A / (A + 2.25) [1/rad] (Fujii & Tsuda 1961, as used
+    in the MMG standard method, Yasukawa & Yoshimura 2015, eq. 33)."""
+    return 6.13 * aspect_ratio / (aspect_ratio + 2.25)
+
+
+def dnv_rudder_area(length: float, breadth: float, draught: float) -> float:
+    """Minimum rudder area A_R = L T / 100 (1 + 25 (B/L)^2) [m2] (DNV rules, Pt.3 Ch.14)."""
+    return length * draught / 100.0 * (1.0 + 25.0 * (breadth / length) ** 2)
+
+
+@dataclass(frozen=True)
+class HydroCoefficients:
+    """Every dimensional constant of the equations of motion (SI units, body frame)."""
+
+    rho: float
+    mass: float
+    volume: float
+    x_g: float
+    z_g: float
+    inertia_xx: float  # rigid-body inertia about the body origin
+    inertia_yy: float
+    inertia_zz: float
+    inertia_xz: float  # product of inertia entry I[0,2] of the inertia matrix about the origin
+    added_mass: tuple[float, float, float, float, float, float]  # A11..A66
+    added_mass_sway_yaw: float  # A26 = A62 (symmetrised Clarke -Y_rdot, -N_vdot)
+    c33: float
+    c35: float
+    c44: float
+    c55: float
+    d33: float
+    d44: float
+    d55: float
+    y_v: float  # dimensional: Y = y_v U v + y_r U r, N = n_v U v + n_r U r
+    y_r: float
+    n_v: float
+    n_r: float
+    cross_flow: float  # 0.5 rho T C_D
+    cross_flow_x: tuple[float, ...]  # quadrature points along the length
+    cross_flow_w: tuple[float, ...]  # quadrature weights (sum = length)
+    z_hull: float  # roll lever of the hull lateral force (z, down)
+    resistance: float  # k of X = -k u|u|
+    thrust_nominal: float  # thrust at thrust_ratio = 1 (resistance at the initial speed)
+    wetted_surface: float
+    total_resistance_coefficient: float
+    wake_fraction: float
+    slipstream: float  # 2 / (rho A_P): u_R^2 = u_A^2 + slipstream * thrust
+    rudder: float  # 0.5 rho A_R f_a
+    rudder_x: float
+    rudder_z: float
+    rudder_gamma: float
+
+    def natural_frequency(self, mode: str) -> float:
+        """Uncoupled natural frequency sqrt(C_ii / (M_ii + A_ii)) of heave, roll or pitch."""
+        return math.sqrt(self.stiffness(mode) / self.diagonal_mass(mode))
+
+    def stiffness(self, mode: str) -> float:
+        return {"heave": self.c33, "roll": self.c44, "pitch": self.c55}[mode]
+
+    def diagonal_mass(self, mode: str) -> float:
+        a = self.added_mass
+        return {
+            "heave": self.mass + a[2],
+            "roll": self.inertia_xx + a[3],
+            "pitch": self.inertia_yy + a[4],
+        }[mode]
+
+
+def derive_coefficients(p: dict[str, Any]) -> HydroCoefficients:
+    """All dimensional coefficients from a checked parameter dictionary (see ship_parameters)."""
+    length, breadth, draught = p["length_pp"], p["breadth"], p["draught"]
+    cb, cwp, mass, rho = (
+        p["block_coefficient"],
+        p["waterplane_coefficient"],
+        p["mass"],
+        p["water_density"],
+    )
+    x_g, z_g, x_f = p["x_g"], p["z_g"], p["x_f"]
+    g = GRAVITY
+    volume = mass / rho  # floating equilibrium: buoyancy = weight
+
+    k_xx = _pick(p["radius_of_gyration_roll"], 0.35 * breadth)
+    k_yy = _pick(p["radius_of_gyration_pitch"], 0.25 * length)
+    k_zz = _pick(p["radius_of_gyration_yaw"], 0.25 * length)
+    # rigid-body inertia about the CG, then about the body origin (parallel-axis theorem)
+    i_g = (mass * k_xx**2, mass * k_yy**2, mass * k_zz**2)
+    inertia_xx = i_g[0] + mass * z_g**2
+    inertia_yy = i_g[1] + mass * (x_g**2 + z_g**2)
+    inertia_zz = i_g[2] + mass * x_g**2
+    inertia_xz = -mass * x_g * z_g
+
+    popov = popov_added_mass_ratios(length, breadth, draught, cb, cwp)
+    surge_ratio = _pick(
+        p["added_mass_ratio_surge"], soeding_surge_added_mass(rho, volume, length) / mass
+    )
+    names = ("sway", "heave", "roll", "pitch", "yaw")
+    ratios = (surge_ratio,) + tuple(
+        _pick(p[f"added_mass_ratio_{n}"], popov[i + 1]) for i, n in enumerate(names)
+    )
+    added = (
+        ratios[0] * mass,
+        ratios[1] * mass,
+        ratios[2] * mass,
+        ratios[3] * i_g[0],
+        ratios[4] * i_g[1],
+        ratios[5] * i_g[2],
+    )
+
+    clarke = clarke_derivatives(length, breadth, draught, cb)
+    d = {k: _pick(p.get(f"clarke_{k}", math.nan), v) for k, v in clarke.items()}
+    half_rho = 0.5 * rho
+    # symmetrised sway-yaw added-mass coupling (potential flow: A is symmetric)
+    a26 = -0.5 * half_rho * length**4 * (d["y_rdot"] + d["n_vdot"])
+    # positive definiteness of the sway-yaw block (checked later on the full matrix as well)
+    if a26**2 >= (mass + added[1]) * (inertia_zz + added[5]):
+        raise ParameterError(
+            "clarke_y_rdot",
+            p["clarke_y_rdot"],
+            "values for which the sway-yaw mass matrix stays positive definite",
+        )
+
+    area_wl = cwp * length * breadth
+    c33 = rho * g * area_wl
+    c35 = -rho * g * area_wl * x_f
+    c44 = rho * g * volume * p["gm_transverse"]
+    c55 = rho * g * volume * p["gm_longitudinal"] + rho * g * area_wl * x_f**2
+    if c33 * c55 - c35**2 <= 0.0:
+        raise ParameterError("x_f", x_f, "a value with a positive definite heave-pitch stiffness")
+
+    def damping(zeta: float, stiffness: float, inertia: float) -> float:
+        return 2.0 * zeta * math.sqrt(stiffness / inertia) * inertia
+
+    d33 = damping(p["damping_ratio_heave"], c33, mass + added[2])
+    d44 = damping(p["damping_ratio_roll"], c44, inertia_xx + added[3])
+    d55 = damping(p["damping_ratio_pitch"], c55, inertia_yy + added[4])
+
+    # resistance: R = 0.5 rho S C_T u|u|, calibrated at the reference speed
+    u0 = p["initial_surge_velocity"]
+    wetted = _pick(p["wetted_surface"], 1.7 * length * draught + volume / draught)
+    u_ref = _pick(p["resistance_reference_speed"], max(abs(u0), 0.5))
+    form = _pick(p["form_factor"], watanabe_form_factor(length, breadth, draught, cb))
+    reynolds = u_ref * length / SEAWATER_KINEMATIC_VISCOSITY
+    c_t = _pick(
+        p["total_resistance_coefficient"],
+        (1.0 + form) * ittc57_friction(reynolds) + p["correlation_allowance"],
+    )
+    if not c_t > 0.0:
+        raise ParameterError(
+            "form_factor", p["form_factor"], "values giving a positive resistance coefficient"
+        )
+    resistance = half_rho * wetted * c_t
+    thrust_nominal = resistance * u0 * abs(u0)
+
+    diameter = _pick(p["propeller_diameter"], 0.7 * draught)
+    rudder_area = _pick(p["rudder_area"], dnv_rudder_area(length, breadth, draught))
+    aspect = p["rudder_aspect_ratio"]
+    rudder_height = math.sqrt(aspect * rudder_area)
+    scale = 0.5 * length
+    return HydroCoefficients(
+        rho=rho,
+        mass=mass,
+        volume=volume,
+        x_g=x_g,
+        z_g=z_g,
+        inertia_xx=inertia_xx,
+        inertia_yy=inertia_yy,
+        inertia_zz=inertia_zz,
+        inertia_xz=inertia_xz,
+        added_mass=added,
+        added_mass_sway_yaw=a26,
+        c33=c33,
+        c35=c35,
+        c44=c44,
+        c55=c55,
+        d33=d33,
+        d44=d44,
+        d55=d55,
+        y_v=half_rho * length**2 * d["y_v"],
+        y_r=half_rho * length**3 * d["y_r"],
+        n_v=half_rho * length**3 * d["n_v"],
+        n_r=half_rho * length**4 * d["n_r"],
+        cross_flow=half_rho * draught * p["cross_flow_drag_coefficient"],
+        cross_flow_x=tuple(scale * x for x in _GAUSS_NODES),
+        cross_flow_w=tuple(scale * w for w in _GAUSS_WEIGHTS),
+        z_hull=_pick(p["hull_lateral_force_depth"], 0.5 * draught),
+        resistance=resistance,
+        thrust_nominal=thrust_nominal,
+        wetted_surface=wetted,
+        total_resistance_coefficient=c_t,
+        wake_fraction=p["wake_fraction"],
+        slipstream=2.0 / (rho * 0.25 * math.pi * diameter**2),
+        rudder=half_rho * rudder_area * fujii_lift_slope(aspect),
+        rudder_x=_pick(p["rudder_x"], -0.5 * length),
+        rudder_z=max(draught - 0.5 * rudder_height, 0.5 * draught),
+        rudder_gamma=p["rudder_flow_straightening"],
+    )

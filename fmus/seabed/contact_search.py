@@ -1,0 +1,276 @@
+"""Rock-hull contact search of Taimuri et al. (2022, section 4, steps a-e).
+
+Built once (``ContactGrid(mesh, block_size)``): a cartesian grid of equal cubic sub-blocks
+around the hull (the hull's bounding box padded by one block), every panel stored in each block
+that its (slightly padded) bounding box overlaps. Per query: the rock tip and the Earth-vertical
+are expressed in the body frame; the vertical ray from the tip is clipped to the grid and
+marched block by block (3-D DDA, Amanatides & Woo 1987) testing only the panels of the visited
+blocks (Moller & Trumbore 1997 ray-triangle test) until the nearest hit is certain.
+
+Contact logic (``vertical_contact``): cast the ray downward (+Earth z) from the tip. If the
+nearest panel hit faces outward-down (n . d > 0), the ray is leaving the closed hull, so the tip
+is inside: penetration = distance to that panel, contact point = the intersection. Otherwise
+cast upward: clearance = distance to the first panel above (``CLEARANCE_NO_HULL`` when no hull
+lies on the vertical), penetration 0.
+
+``brute_force_ray`` tests every panel with the same arithmetic: the reference of the tests.
+Ties (a ray through a shared edge) go to the lowest panel index in both, so the two agree
+exactly.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from fmus.seabed.hull_mesh import HullMesh
+
+#: clearance reported when no hull panel lies on the vertical through the rock tip [m]
+#: (a finite reporting cap: FMU outputs must stay finite)
+CLEARANCE_NO_HULL = 1000.0
+#: default number of mean panel edge lengths per block edge (docs/theory_seabed_contact.md §3)
+BLOCK_EDGES_PER_PANEL = 3.0
+#: most blocks of an automatic grid (bounds memory for very fine meshes of large bounding boxes)
+MAX_AUTO_BLOCKS = 2_000_000
+
+_MISS = (math.inf, -1)
+
+
+class _Panels:
+    """Structure-of-arrays copy of a panel set for the vectorised Moller-Trumbore test."""
+
+    __slots__ = ("index", "v0x", "v0y", "v0z", "e1x", "e1y", "e1z", "e2x", "e2y", "e2z")
+
+    def __init__(self, mesh: HullMesh, index: np.ndarray) -> None:
+        tri = mesh.triangles[index]
+        v0 = mesh.vertices[tri[:, 0]]
+        e1 = mesh.vertices[tri[:, 1]] - v0
+        e2 = mesh.vertices[tri[:, 2]] - v0
+        self.index = np.ascontiguousarray(index, dtype=np.int64)
+        self.v0x, self.v0y, self.v0z = (np.ascontiguousarray(v0[:, i]) for i in range(3))
+        self.e1x, self.e1y, self.e1z = (np.ascontiguousarray(e1[:, i]) for i in range(3))
+        self.e2x, self.e2y, self.e2z = (np.ascontiguousarray(e2[:, i]) for i in range(3))
+
+    def nearest(
+        self, ox: float, oy: float, oz: float, dx: float, dy: float, dz: float
+    ) -> tuple[float, int]:
+        """Nearest hit (t >= 0, edges inclusive) as (t, panel index); (inf, -1) if none.
+        Element-wise arithmetic only, so a panel gives bit-identical t in any subset."""
+        e1x, e1y, e1z, e2x, e2y, e2z = self.e1x, self.e1y, self.e1z, self.e2x, self.e2y, self.e2z
+        px = dy * e2z - dz * e2y
+        py = dz * e2x - dx * e2z
+        pz = dx * e2y - dy * e2x
+        det = e1x * px + e1y * py + e1z * pz
+        with np.errstate(divide="ignore", invalid="ignore"):
+            inv = 1.0 / det
+            tx = ox - self.v0x
+            ty = oy - self.v0y
+            tz = oz - self.v0z
+            u = (tx * px + ty * py + tz * pz) * inv
+            qx = ty * e1z - tz * e1y
+            qy = tz * e1x - tx * e1z
+            qz = tx * e1y - ty * e1x
+            v = (dx * qx + dy * qy + dz * qz) * inv
+            t = (e2x * qx + e2y * qy + e2z * qz) * inv
+            hit = (det != 0.0) & (u >= 0.0) & (v >= 0.0) & (u + v <= 1.0) & (t >= 0.0)
+        if not hit.any():
+            return _MISS
+        t = np.where(hit, t, math.inf)
+        k = int(np.argmin(t))  # first minimum = lowest panel index among ties (index sorted)
+        return float(t[k]), int(self.index[k])
+
+
+def brute_force_ray(mesh: HullMesh, origin: np.ndarray, direction: np.ndarray) -> tuple[float, int]:
+    """Nearest intersection of the ray ``origin + t direction`` (t >= 0) with any panel of
+    ``mesh``: (t, panel index), or (inf, -1). Tests every panel (the reference)."""
+    panels = _Panels(mesh, np.arange(mesh.n_triangles))
+    return panels.nearest(*map(float, origin), *map(float, direction))
+
+
+@dataclass(frozen=True)
+class ContactResult:
+    """Result of the vertical search from the rock tip (body frame)."""
+
+    penetration: float  #: [m] >= 0
+    clearance: float  #: [m] >= 0, 0 in contact
+    point: tuple[float, float, float]  #: [m] contact point (or hull point above, or the tip)
+    in_contact: bool
+    panel: int  #: index of the panel hit (-1 when none)
+
+
+def vertical_contact(
+    cast, tip: tuple[float, float, float], down: tuple[float, float, float], normals: np.ndarray
+) -> ContactResult:
+    """Penetration/clearance logic shared by the grid search and the brute-force reference.
+
+    ``cast(origin, direction) -> (t, panel)``; ``tip`` and ``down`` (unit Earth-vertical) in the
+    body frame; ``normals`` the mesh's outward normals."""
+    tx, ty, tz = tip
+    dx, dy, dz = down
+    t, k = cast(tx, ty, tz, dx, dy, dz)
+    if k >= 0:
+        n = normals[k]
+        if n[0] * dx + n[1] * dy + n[2] * dz > 0.0:
+            return ContactResult(t, 0.0, (tx + t * dx, ty + t * dy, tz + t * dz), True, k)
+    t, k = cast(tx, ty, tz, -dx, -dy, -dz)
+    if k >= 0:
+        return ContactResult(0.0, t, (tx - t * dx, ty - t * dy, tz - t * dz), False, k)
+    return ContactResult(0.0, CLEARANCE_NO_HULL, (tx, ty, tz), False, -1)
+
+
+def auto_block_size(mesh: HullMesh) -> float:
+    """Block edge [m]: ``BLOCK_EDGES_PER_PANEL`` mean panel edge lengths (so the panels per
+    block stay about constant when the mesh is refined), enlarged if the grid would exceed
+    ``MAX_AUTO_BLOCKS`` blocks."""
+    edge = math.sqrt(2.0 * float(np.mean(mesh.areas)))  # right-isosceles triangle leg
+    size = BLOCK_EDGES_PER_PANEL * edge
+    extent = mesh.bounds[1] - mesh.bounds[0]
+    while np.prod(np.ceil(extent / size) + 2) > MAX_AUTO_BLOCKS:
+        size *= 1.25
+    return size
+
+
+class ContactGrid:
+    """Taimuri's cartesian sub-block grid over a hull mesh, built once.
+
+    ``block_size`` [m]: edge of the cubic blocks (None or NaN = ``auto_block_size``).
+    Attributes: ``origin`` (3,), ``shape`` (nx, ny, nz), ``block_size``, ``n_blocks_used``.
+    """
+
+    def __init__(self, mesh: HullMesh, block_size: float | None = None) -> None:
+        if block_size is None or not math.isfinite(block_size):
+            block_size = auto_block_size(mesh)
+        if not block_size > 0.0:
+            raise ValueError(
+                f"contact block_size = {block_size!r} m is invalid: allowed (0, inf) m"
+            )
+        self.mesh = mesh
+        self.normals = mesh.normals
+        h = float(block_size)
+        lo = mesh.bounds[0] - h
+        hi = mesh.bounds[1] + h
+        shape = np.maximum(np.ceil((hi - lo) / h).astype(np.int64), 1)
+        self.block_size = h
+        self.origin = lo
+        self.shape = tuple(int(s) for s in shape)
+        self.upper = lo + shape * h
+        self._lo = tuple(float(c) for c in lo)
+        self._hi = tuple(float(c) for c in self.upper)
+        nx, ny, nz = self.shape
+        # bin each panel into every block its bounding box (padded by a tiny margin) overlaps
+        tri = mesh.vertices[mesh.triangles]
+        pad = 1e-9 * float(np.max(hi - lo))
+        bmin = np.floor((tri.min(axis=1) - pad - lo) / h).astype(np.int64)
+        bmax = np.floor((tri.max(axis=1) + pad - lo) / h).astype(np.int64)
+        bmin = np.clip(bmin, 0, shape - 1)
+        bmax = np.clip(bmax, 0, shape - 1)
+        counts = np.prod(bmax - bmin + 1, axis=1)
+        owner = np.repeat(np.arange(len(tri)), counts)
+        # enumerate the blocks of each box: offsets within the box in C order
+        start = np.repeat(np.cumsum(counts) - counts, counts)
+        local = np.arange(len(owner)) - start
+        span = (bmax - bmin + 1)[owner]
+        iz = local % span[:, 2]
+        iy = (local // span[:, 2]) % span[:, 1]
+        ix = local // (span[:, 2] * span[:, 1])
+        flat = ((bmin[owner, 0] + ix) * ny + (bmin[owner, 1] + iy)) * nz + bmin[owner, 2] + iz
+        order = np.lexsort((owner, flat))  # by block, then panel index ascending
+        flat, owner = flat[order], owner[order]
+        keys, first = np.unique(flat, return_index=True)
+        bounds = np.append(first, len(flat))
+        self._blocks: dict[int, _Panels] = {
+            int(key): _Panels(mesh, owner[bounds[i] : bounds[i + 1]]) for i, key in enumerate(keys)
+        }
+        self.n_blocks_used = len(self._blocks)
+        self.mean_panels_per_block = float(len(flat) / max(len(keys), 1))
+
+    def contains(self, point: tuple[float, float, float]) -> bool:
+        """Whether a body-frame point lies inside the grid (Taimuri step d)."""
+        lo, hi = self._lo, self._hi
+        return all(lo[i] <= point[i] <= hi[i] for i in range(3))
+
+    def cast(
+        self, ox: float, oy: float, oz: float, dx: float, dy: float, dz: float
+    ) -> tuple[float, int]:
+        """Nearest panel hit of the ray o + t d (t >= 0) by marching the blocks it crosses."""
+        lo, hi, h = self._lo, self._hi, self.block_size
+        o = (ox, oy, oz)
+        d = (dx, dy, dz)
+        t0, t1 = 0.0, math.inf
+        for a in range(3):
+            if d[a] == 0.0:
+                if o[a] < lo[a] or o[a] > hi[a]:
+                    return _MISS
+                continue
+            ta = (lo[a] - o[a]) / d[a]
+            tb = (hi[a] - o[a]) / d[a]
+            if ta > tb:
+                ta, tb = tb, ta
+            t0 = max(t0, ta)
+            t1 = min(t1, tb)
+        if t0 > t1:
+            return _MISS
+        nx, ny, nz = self.shape
+        n = (nx, ny, nz)
+        cell = [0, 0, 0]
+        step = [0, 0, 0]
+        t_next = [math.inf, math.inf, math.inf]
+        t_delta = [math.inf, math.inf, math.inf]
+        for a in range(3):
+            p = o[a] + t0 * d[a]
+            c = int(math.floor((p - lo[a]) / h))
+            c = min(max(c, 0), n[a] - 1)
+            cell[a] = c
+            if d[a] > 0.0:
+                step[a] = 1
+                t_next[a] = (lo[a] + (c + 1) * h - o[a]) / d[a]
+                t_delta[a] = h / d[a]
+            elif d[a] < 0.0:
+                step[a] = -1
+                t_next[a] = (lo[a] + c * h - o[a]) / d[a]
+                t_delta[a] = -h / d[a]
+        blocks = self._blocks
+        best_t, best_k = _MISS
+        cx, cy, cz = cell
+        while True:
+            panels = blocks.get((cx * ny + cy) * nz + cz)
+            if panels is not None:
+                t, k = panels.nearest(ox, oy, oz, dx, dy, dz)
+                if k >= 0 and (t < best_t or (t == best_t and k < best_k)):
+                    best_t, best_k = t, k
+            t_exit = min(t_next)
+            if best_t < t_exit or t_exit > t1:
+                break  # every later block lies beyond the hit (or beyond the grid)
+            if t_next[0] == t_exit:
+                cx += step[0]
+                t_next[0] += t_delta[0]
+                if cx < 0 or cx >= nx:
+                    break
+            elif t_next[1] == t_exit:
+                cy += step[1]
+                t_next[1] += t_delta[1]
+                if cy < 0 or cy >= ny:
+                    break
+            else:
+                cz += step[2]
+                t_next[2] += t_delta[2]
+                if cz < 0 or cz >= nz:
+                    break
+        return best_t, best_k
+
+    def query(
+        self, tip_body: tuple[float, float, float], down_body: tuple[float, float, float]
+    ) -> ContactResult:
+        """Penetration, clearance and contact point for the rock tip (body frame) and the
+        unit Earth-vertical (pointing down, body frame)."""
+        return vertical_contact(self.cast, tip_body, down_body, self.normals)
+
+
+def brute_force_contact(
+    mesh: HullMesh, tip_body: tuple[float, float, float], down_body: tuple[float, float, float]
+) -> ContactResult:
+    """``ContactGrid.query`` done by testing every panel (the tests' reference)."""
+    panels = _Panels(mesh, np.arange(mesh.n_triangles))
+    return vertical_contact(panels.nearest, tip_body, down_body, mesh.normals)

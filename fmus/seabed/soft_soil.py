@@ -1,0 +1,580 @@
+"""Soft, sloping sea bed: Pedersen's (1994) soil reaction integrated over hull panels.
+
+Soil reaction = pore-water pressure (Darcy flow with Engelund's non-linear term, solved by the
+added-mass analogy) + effective stresses of a drained rupture (passive pressure on the sides,
+bearing capacity under the bottom with the 3-D reduction and the 0.03 B_max loading/unloading
+law) + Coulomb friction mu * normal pressure opposite the sliding velocity. Pedersen writes the
+model for an idealised V-bow (bottom + plane sides) and a bulb; here every hull panel whose
+centroid lies below the sea-bed surface carries a local normal pressure, so any hull shape works.
+Derivations, assumptions and the source of every constant: docs/theory_soft_soil.md.
+
+Per buried panel i (centroid r_i, unit outward normal n_i, area A_i, body frame):
+
+- normal velocity and acceleration of the hull surface into the soil:
+  v_n = (v + w x r_i) . n_i,  a_n = (dv/dt + dw/dt x r_i + w x (v + w x r_i)) . n_i;
+- pore pressure (Pedersen eqs. 6, 9, 10 with the local length B_s/2 of the strip's contact
+  width B_s; exact for his circular section):
+  p_w = max(0, B_s/2 * (rho_w (1+e)/e * a_n + rho_w g (1/k + b max(v_n, 0)) * v_n));
+- drained rupture: bottom panels (outward normal within 45 deg of the into-soil direction)
+  q = q_max * clip((U_b - U_p)/(delta B_max), 0, 1), q_max = 1/2 gamma' N_gamma B_bot s_gamma
+  g_gamma (Pedersen eq. 14 per unit area), U_b the panel's depth below the bed normal to it
+  and U_p its plastic offset (history); other panels e_s = gamma' d_p K_gamma (eq. 13), d_p the
+  vertical depth, released over v_reg when the panel moves away from the soil;
+- force on the hull -(p_w + sigma) A n_i, friction -mu (p_w + sigma) A v_t/sqrt(|v_t|^2 + v_reg^2).
+
+The class is FMI-free; the Seabed FMU adapter and the orchestrator's direct mode both use it.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from typing import Any, Protocol
+
+import numpy as np
+
+from fmus.common.constants import (
+    GRAVITY,
+    SEAWATER_DENSITY,
+    SEAWATER_KINEMATIC_VISCOSITY,
+)
+from fmus.common.variables import Variable, check_parameters, parameter
+from fmus.seabed.bathymetry import BilinearSlope
+
+#: Engelund's (1953) constants (alpha, beta) of eqs. (2)-(4) of Pedersen (1994)
+GRAIN_SHAPES: dict[str, tuple[float, float]] = {
+    "spherical": (800.0, 1.8),
+    "rounded": (1000.0, 2.8),
+    "irregular": (1500.0, 3.6),
+}
+
+#: a panel is "bottom" (bearing capacity) when its outward normal lies within this angle of the
+#: direction into the soil (normal to the sea bed); otherwise it is a "side" (passive pressure)
+BOTTOM_CONE_COS = math.cos(math.radians(45.0))
+
+#: panels per cull block (a bounding box tested before any per-panel work)
+CULL_BLOCK = 24
+
+_ZERO_INDEX = np.zeros(1, dtype=np.intp)
+
+_DEG = math.pi / 180.0
+
+SOIL_PARAMETERS: tuple[Variable, ...] = (
+    parameter(
+        "soil_grain_diameter",
+        2.0e-4,
+        "m",
+        "Soft sea bed: mean grain diameter d of the sand (Engelund permeability, Pedersen 1994 "
+        "eqs. 2-3); default 0.2 mm, a fine-to-medium sand",
+        minimum=1.0e-5,
+        maximum=5.0e-3,
+    ),
+    parameter(
+        "soil_void_ratio",
+        0.7,
+        "1",
+        "Soft sea bed: void ratio e = pore volume / grain volume",
+        minimum=0.3,
+        maximum=1.5,
+    ),
+    parameter(
+        "soil_friction_angle",
+        35.0 * _DEG,
+        "rad",
+        "Soft sea bed: drained (Coulomb) friction angle phi of the sand; sets the passive "
+        "coefficient K_gamma (Rankine) and N_gamma (Vesic)",
+        minimum=20.0 * _DEG,
+        maximum=50.0 * _DEG,
+    ),
+    parameter(
+        "soil_grain_shape",
+        "rounded",
+        "1",
+        "Soft sea bed: grain shape class for Engelund's (alpha, beta): 'spherical' (800, 1.8), "
+        "'rounded' (1000, 2.8), 'irregular' (1500, 3.6)",
+        choices=tuple(GRAIN_SHAPES),
+    ),
+    parameter(
+        "soil_submerged_unit_weight",
+        9765.0,
+        "N/m3",
+        "Soft sea bed: submerged unit weight gamma' of the soil; default (G_s - 1) rho_w g/(1+e) "
+        "with G_s = 2.65, e = 0.7, rho_w = 1026 kg/m3",
+        minimum=2000.0,
+        maximum=15000.0,
+    ),
+    parameter(
+        "soil_permeability",
+        float("nan"),
+        "m/s",
+        "Soft sea bed: Darcy permeability k of the sand; NaN = derived from grain diameter, void "
+        "ratio, grain shape and water viscosity (Engelund, Pedersen 1994 eq. 2)",
+        minimum=1.0e-9,
+        maximum=1.0,
+        auto=True,
+    ),
+    parameter(
+        "steel_soil_friction",
+        0.35,
+        "1",
+        "Soft sea bed: Coulomb friction coefficient between hull steel and sand (Pedersen 1994: "
+        "0.3-0.4)",
+        minimum=0.0,
+        maximum=1.0,
+    ),
+    parameter(
+        "soil_pore_water_density",
+        SEAWATER_DENSITY,
+        "kg/m3",
+        "Soft sea bed: density rho_w of the pore water",
+        minimum=950.0,
+        maximum=1100.0,
+    ),
+    parameter(
+        "soil_pore_water_viscosity",
+        SEAWATER_KINEMATIC_VISCOSITY,
+        "m2/s",
+        "Soft sea bed: kinematic viscosity nu_w of the pore water (permeability, eq. 2)",
+        minimum=1.0e-7,
+        maximum=1.0e-5,
+    ),
+    parameter(
+        "soil_mobilisation_fraction",
+        0.03,
+        "1",
+        "Soft sea bed: compression, as a fraction of the largest contact width B_max, at which the "
+        "bottom bearing capacity is fully mobilised; unloading over the same distance (Pedersen "
+        "1994: 0.03)",
+        minimum=0.001,
+        maximum=0.3,
+    ),
+    parameter(
+        "soil_regularisation_velocity",
+        0.01,
+        "m/s",
+        "Soft sea bed: sliding speed below which Coulomb friction is reduced smoothly to zero "
+        "(and over which side pressure is released when a panel moves away from the soil)",
+        minimum=1.0e-6,
+        maximum=1.0,
+    ),
+    parameter(
+        "soil_strip_length",
+        float("nan"),
+        "m",
+        "Soft sea bed: length of the body-x strips over which the local contact width B_s is "
+        "measured; NaN = 3 median panel lengths, at least 1/400 of the mesh length",
+        minimum=1.0e-4,
+        maximum=1.0e3,
+        auto=True,
+    ),
+    parameter(
+        "seabed_toe_north",
+        0.0,
+        "m",
+        "Sloping sea bed: north coordinate of a point on the toe line (foot of the slope)",
+    ),
+    parameter(
+        "seabed_toe_east",
+        0.0,
+        "m",
+        "Sloping sea bed: east coordinate of a point on the toe line",
+    ),
+    parameter(
+        "seabed_upslope_azimuth",
+        0.0,
+        "rad",
+        "Sloping sea bed: direction in which the bed rises, clockwise from north (0 = rises "
+        "towards north)",
+        minimum=-2.0 * math.pi,
+        maximum=2.0 * math.pi,
+    ),
+    parameter(
+        "seabed_toe_depth",
+        5.0,
+        "m",
+        "Sloping sea bed: depth below still water of the flat bed seaward of the toe",
+        minimum=0.0,
+        maximum=11000.0,
+    ),
+    parameter(
+        "seabed_break_depth",
+        -2.0,
+        "m",
+        "Sloping sea bed: depth where the lower slope changes to the upper slope (negative = "
+        "above still water); must be less than seabed_toe_depth",
+        minimum=-100.0,
+        maximum=11000.0,
+    ),
+    parameter(
+        "seabed_slope_lower",
+        1.0 / 12.0,
+        "1",
+        "Sloping sea bed: tangent of the inclination between toe and break (1/X for 1:X)",
+        minimum=0.0,
+        maximum=5.0,
+        min_exclusive=True,
+    ),
+    parameter(
+        "seabed_slope_upper",
+        1.0 / 12.0,
+        "1",
+        "Sloping sea bed: tangent of the inclination upslope of the break (1/X for 1:X)",
+        minimum=0.0,
+        maximum=5.0,
+    ),
+)
+
+SOIL_PARAMETER_NAMES = tuple(v.name for v in SOIL_PARAMETERS)
+
+
+def engelund_permeability(
+    grain_diameter: float, void_ratio: float, alpha: float, viscosity: float
+) -> float:
+    """Darcy permeability k = e^2 (1+e)/alpha * g d^2/nu_w [m/s] (Pedersen 1994 eq. 2)."""
+    e = void_ratio
+    return e * e * (1.0 + e) / alpha * GRAVITY * grain_diameter**2 / viscosity
+
+
+def engelund_nonlinear_factor(grain_diameter: float, void_ratio: float, beta: float) -> float:
+    """Engelund's b = beta (1+e)^2/e^3 * 1/(g d) [s/m] (Pedersen 1994 eq. 3)."""
+    e = void_ratio
+    return beta * (1.0 + e) ** 2 / e**3 / (GRAVITY * grain_diameter)
+
+
+def rankine_passive_coefficient(friction_angle: float) -> float:
+    """K_p = tan^2(45 deg + phi/2): smooth vertical wall, horizontal surface (Rankine 1857)."""
+    return math.tan(0.25 * math.pi + 0.5 * friction_angle) ** 2
+
+
+def vesic_bearing_factor(friction_angle: float) -> float:
+    """N_gamma = 2 (N_q + 1) tan phi, N_q = e^(pi tan phi) tan^2(45 + phi/2) (Vesic 1973)."""
+    t = math.tan(friction_angle)
+    n_q = math.exp(math.pi * t) * math.tan(0.25 * math.pi + 0.5 * friction_angle) ** 2
+    return 2.0 * (n_q + 1.0) * t
+
+
+def shape_factor(contact_width: float, contact_length: float) -> float:
+    """s_gamma = 1 - 0.4 B/L with B <= L (Pedersen 1994 after eq. 14), >= 0.6."""
+    if contact_width <= 0.0 or contact_length <= 0.0:
+        return 1.0
+    ratio = min(contact_width, contact_length) / max(contact_width, contact_length)
+    return 1.0 - 0.4 * ratio
+
+
+class PanelMesh(Protocol):
+    """What the soil model needs of a hull mesh (``fmus.seabed.hull_mesh.HullMesh`` has it)."""
+
+    vertices: np.ndarray
+    triangles: np.ndarray
+    centroids: np.ndarray
+    normals: np.ndarray
+    areas: np.ndarray
+
+
+class SoftSeabed:
+    """Pedersen's soil reaction on a hull panel mesh resting on / ploughing a sloping sand bed.
+
+    ``parameters``: a mapping holding (at least the non-default of) ``SOIL_PARAMETERS``; other
+    keys (the rest of the Seabed FMU's parameters) are ignored; values are range-checked here
+    too, so a direct-mode caller gets the same ``ParameterError`` as the FMU.
+    ``mesh``: closed hull mesh in the body frame with outward normals.
+    """
+
+    def __init__(self, parameters: Mapping[str, Any], mesh: PanelMesh) -> None:
+        given = {k: parameters[k] for k in SOIL_PARAMETER_NAMES if k in parameters}
+        p = check_parameters(SOIL_PARAMETERS, given)
+        self.parameters = p
+        self.bed = BilinearSlope(p)
+        alpha, beta = GRAIN_SHAPES[p["soil_grain_shape"]]
+        e = float(p["soil_void_ratio"])
+        d = float(p["soil_grain_diameter"])
+        nu_w = float(p["soil_pore_water_viscosity"])
+        self.rho_w = float(p["soil_pore_water_density"])
+        k = p["soil_permeability"]
+        self.permeability = (
+            engelund_permeability(d, e, alpha, nu_w) if math.isnan(float(k)) else float(k)
+        )
+        self.nonlinear_factor = engelund_nonlinear_factor(d, e, beta)
+        #: rho_w (1+e)/e: apparent density of the pore water accelerated through the skeleton
+        self.pore_inertia = self.rho_w * (1.0 + e) / e
+        self.gamma = float(p["soil_submerged_unit_weight"])
+        phi = float(p["soil_friction_angle"])
+        self.k_gamma = rankine_passive_coefficient(phi)
+        self.n_gamma = vesic_bearing_factor(phi)
+        self.tan_phi = math.tan(phi)
+        self.mu = float(p["steel_soil_friction"])
+        self.mobilisation = float(p["soil_mobilisation_fraction"])
+        self.v_reg = float(p["soil_regularisation_velocity"])
+
+        # --- per-panel data, reordered by body-x strip (so strips are contiguous) ----------
+        vertices = np.asarray(mesh.vertices, dtype=float)
+        triangles = np.asarray(mesh.triangles)
+        corner = vertices[triangles]  # (m, 3, 3)
+        x_lo, x_hi = corner[:, :, 0].min(axis=1), corner[:, :, 0].max(axis=1)
+        x_min, x_max = float(vertices[:, 0].min()), float(vertices[:, 0].max())
+        strip = p["soil_strip_length"]
+        if math.isnan(float(strip)):
+            strip = max(3.0 * float(np.median(x_hi - x_lo)), (x_max - x_min) / 400.0)
+        self.strip_length = float(strip)
+        strip_of = np.floor((np.asarray(mesh.centroids)[:, 0] - x_min) / self.strip_length)
+        # order: by strip, then by height inside the strip, so consecutive panels are close
+        order = np.lexsort((np.asarray(mesh.centroids)[:, 2], strip_of))
+        self.order = order  # internal index -> mesh panel index
+        self.n_panels = len(order)
+        self.centroids = np.ascontiguousarray(np.asarray(mesh.centroids, dtype=float)[order])
+        self.normals = np.ascontiguousarray(np.asarray(mesh.normals, dtype=float)[order])
+        self.areas = np.ascontiguousarray(np.asarray(mesh.areas, dtype=float)[order])
+        self.cx, self.cy, self.cz = (np.ascontiguousarray(c) for c in self.centroids.T)
+        _, self.strip = np.unique(strip_of[order], return_inverse=True)
+        self.strip = self.strip.astype(np.intp)
+        self.x_lo, self.x_hi = x_lo[order], x_hi[order]
+        self.y_lo = corner[:, :, 1].min(axis=1)[order]
+        self.y_hi = corner[:, :, 1].max(axis=1)[order]
+        # cull blocks: runs of CULL_BLOCK consecutive panels with their body-frame bounding box
+        corner_sorted = corner[order]
+        self.block_of = np.arange(self.n_panels) // CULL_BLOCK
+        n_b = int(self.block_of[-1]) + 1
+        starts = np.arange(n_b) * CULL_BLOCK
+        lo = np.minimum.reduceat(corner_sorted.min(axis=1), starts, axis=0)
+        hi = np.maximum.reduceat(corner_sorted.max(axis=1), starts, axis=0)
+        self.block_centre = 0.5 * (lo + hi)
+        self.block_half = 0.5 * (hi - lo) * (1.0 + 1e-9) + 1e-9
+        #: plastic offset U_p of each panel (internal order) of the bearing loading law [m]
+        self.plastic = np.zeros(self.n_panels)
+        self._bed_table = np.array(self.bed._normals)  # (3, 3) NED outward normals
+
+    # --- geometry of the contact --------------------------------------------------------
+    def _contact(self, r: np.ndarray, position: np.ndarray) -> dict[str, Any] | None:
+        """Buried panels and their depths at a pose; None when nothing is below the bed."""
+        bed = self.bed
+        # blocks whose bounding box may reach below the bed: its lowest point against the
+        # shallowest bed over its horizontal extent (upslope half-extent times the slope)
+        bc = self.block_centre @ r.T
+        bc += position
+        ar = np.abs(r)
+        half = self.block_half @ ar.T  # earth-axis half-extents of the rotated boxes
+        s = (bc[:, 0] - bed.toe_north) * bed.cos_az + (bc[:, 1] - bed.toe_east) * bed.sin_az
+        reach = half[:, 0] * abs(bed.cos_az) + half[:, 1] * abs(bed.sin_az)
+        near = bc[:, 2] + half[:, 2] + bed.max_slope * reach > bed.depth_of_distance(s)
+        if not near.any():
+            return None
+        cand = np.flatnonzero(near[self.block_of]) if not near.all() else None
+        if cand is None:
+            cx, cy, cz = self.cx, self.cy, self.cz
+        else:
+            cx, cy, cz = self.cx[cand], self.cy[cand], self.cz[cand]
+        en = r[0, 0] * cx + r[0, 1] * cy + r[0, 2] * cz + position[0]
+        ee = r[1, 0] * cx + r[1, 1] * cy + r[1, 2] * cz + position[1]
+        ed = r[2, 0] * cx + r[2, 1] * cy + r[2, 2] * cz + position[2]
+        s = (en - bed.toe_north) * bed.cos_az + (ee - bed.toe_east) * bed.sin_az
+        h_vert = ed - bed.depth_of_distance(s)
+        sel = np.flatnonzero(h_vert > 0.0)
+        if sel.size == 0:
+            return None
+        idx = sel if cand is None else cand[sel]
+        s = s[sel]
+        h_vert = h_vert[sel]
+        seg = (s > 0.0).astype(np.intp)
+        seg += s > bed.s_break
+        bed_normal_body = (self._bed_table @ r)[seg]  # rows R^T n_bed, outward (into water)
+        cos_incl = -self._bed_table[seg, 2]
+        n = self.normals[idx]
+        # cosine between the hull outward normal and the direction into the soil
+        into_soil = -(n * bed_normal_body).sum(axis=1)
+        strips = self.strip[idx]
+        y_lo, y_hi = self.y_lo[idx], self.y_hi[idx]
+        width = self._strip_extent(strips, y_lo, y_hi)
+        bottom = into_soil >= BOTTOM_CONE_COS
+        width_bottom = np.zeros(idx.size)
+        if bottom.any():
+            width_bottom[bottom] = self._strip_extent(strips[bottom], y_lo[bottom], y_hi[bottom])
+        tan_beta = np.sqrt(np.maximum(1.0 - cos_incl * cos_incl, 0.0)) / cos_incl
+        return {
+            "idx": idx,
+            "h_vert": h_vert,
+            "depth_normal": h_vert * cos_incl,
+            "normals": n,
+            "width": width,
+            "width_bottom": width_bottom,
+            "bottom": bottom,
+            "b_max": float(width.max()),
+            "l_max": float(self.x_hi[idx].max() - self.x_lo[idx].min()),
+            "tan_beta": tan_beta,
+        }
+
+    @staticmethod
+    def _strip_extent(strips: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+        """Per panel: extent max(hi) - min(lo) over the panels of its strip (strips sorted)."""
+        change = np.flatnonzero(strips[1:] != strips[:-1]) + 1
+        starts = np.concatenate((_ZERO_INDEX, change))
+        ends = np.concatenate((change, (strips.size,)))
+        counts = ends - starts
+        extent = np.maximum.reduceat(hi, starts) - np.minimum.reduceat(lo, starts)
+        return np.repeat(extent, counts)
+
+    # --- reaction ----------------------------------------------------------------------
+    def _reaction(
+        self,
+        rotation: np.ndarray,
+        position_earth: np.ndarray,
+        nu: np.ndarray,
+        nu_dot: np.ndarray,
+    ) -> tuple[dict[str, Any] | None, dict[str, Any]]:
+        geo = self._contact(np.asarray(rotation, float), np.asarray(position_earth, float))
+        if geo is None:
+            return None, {}
+        idx = geo["idx"]
+        n = geo["normals"]
+        nx, ny, nz = n[:, 0], n[:, 1], n[:, 2]
+        rx, ry, rz = self.cx[idx], self.cy[idx], self.cz[idx]
+        area = self.areas[idx]
+        u, v, w, p, q, rr = (float(x) for x in nu)
+        ud, vd, wd, pd, qd, rd = (float(x) for x in nu_dot)
+        # velocity of the hull material point (body frame): v + omega x r
+        vx = u + q * rz - rr * ry
+        vy = v + rr * rx - p * rz
+        vz = w + p * ry - q * rx
+        # its acceleration: dv/dt + domega/dt x r + omega x (v + omega x r)
+        ax = ud + qd * rz - rd * ry + q * vz - rr * vy
+        ay = vd + rd * rx - pd * rz + rr * vx - p * vz
+        az = wd + pd * ry - qd * rx + p * vy - q * vx
+        v_n = vx * nx + vy * ny + vz * nz
+        a_n = ax * nx + ay * ny + az * nz
+
+        # pore water (Pedersen eqs. 6, 9, 10): compressive only
+        inflow = np.maximum(v_n, 0.0)
+        drag = (self.rho_w * GRAVITY) * (1.0 / self.permeability + self.nonlinear_factor * inflow)
+        p_pore = np.maximum(0.5 * geo["width"] * (self.pore_inertia * a_n + drag * v_n), 0.0)
+
+        # drained rupture: bearing under bottom panels, passive pressure on the others
+        bottom = geo["bottom"]
+        compression = geo["depth_normal"] - self.plastic[idx]
+        yield_distance = self.mobilisation * geo["b_max"]
+        mobilised = np.minimum(np.maximum(compression / yield_distance, 0.0), 1.0)
+        s_gamma = shape_factor(geo["b_max"], geo["l_max"])
+        g_gamma = np.maximum(1.0 - geo["tan_beta"], 0.0) ** 2
+        q_max = (0.5 * self.gamma * self.n_gamma * s_gamma) * geo["width_bottom"] * g_gamma
+        release = np.minimum(np.maximum(1.0 + v_n / self.v_reg, 0.0), 1.0)
+        e_side = (self.gamma * self.k_gamma) * geo["h_vert"] * release
+        sigma = np.where(bottom, q_max * mobilised, e_side)
+
+        # panel forces on the hull: normal -(p) A n, Coulomb friction against sliding
+        pa = (p_pore + sigma) * area
+        tx, ty, tz = vx - v_n * nx, vy - v_n * ny, vz - v_n * nz
+        fric = (-self.mu) * pa / np.sqrt(tx * tx + ty * ty + tz * tz + self.v_reg * self.v_reg)
+        fx = fric * tx - pa * nx
+        fy = fric * ty - pa * ny
+        fz = fric * tz - pa * nz
+        return geo, {
+            "f": (fx, fy, fz),
+            "r": (rx, ry, rz),
+            "area": area,
+            "p_pore": p_pore,
+            "sigma": sigma,
+            "pa": pa,
+            "fric": fric,
+            "t": (tx, ty, tz),
+            "s_gamma": s_gamma,
+        }
+
+    def evaluate(
+        self,
+        rotation: np.ndarray,
+        position_earth: np.ndarray,
+        nu: np.ndarray,
+        nu_dot: np.ndarray,
+    ) -> tuple[np.ndarray, np.ndarray, float, np.ndarray, bool]:
+        """Soil reaction at a pose; does not change the model state (safe at RK stages).
+
+        ``rotation``: body->earth (``fmus.common.frames.rotation_body_to_earth``);
+        ``position_earth``: body origin, NED [m]; ``nu``: (u, v, w, p, q, r) body [m/s, rad/s];
+        ``nu_dot``: its time derivative. Returns ``(force_body [N], moment_body [N m] about
+        the body origin, penetration [m] (largest vertical depth of a panel centroid below the
+        sea-bed surface), contact_point_body [m] (area centroid of the buried panels),
+        in_contact)``.
+        """
+        geo, out = self._reaction(rotation, position_earth, nu, nu_dot)
+        if geo is None:
+            return np.zeros(3), np.zeros(3), 0.0, np.zeros(3), False
+        fx, fy, fz = out["f"]
+        rx, ry, rz = out["r"]
+        area = out["area"]
+        force = np.array((fx.sum(), fy.sum(), fz.sum()))
+        moment = np.array((ry @ fz - rz @ fy, rz @ fx - rx @ fz, rx @ fy - ry @ fx))
+        total_area = area.sum()
+        point = np.array((area @ rx, area @ ry, area @ rz)) / total_area
+        return force, moment, float(geo["h_vert"].max()), point, True
+
+    def components(
+        self,
+        rotation: np.ndarray,
+        position_earth: np.ndarray,
+        nu: np.ndarray,
+        nu_dot: np.ndarray,
+    ) -> dict[str, Any]:
+        """Breakdown of the reaction (body frame, N): ``pore``, ``drained`` (effective normal
+        stresses), ``friction``, ``total``; plus ``contact_width`` (B_max), ``contact_length``
+        (L_max), ``shape_factor`` and ``n_panels`` in contact. For tests and post-processing."""
+        geo, out = self._reaction(rotation, position_earth, nu, nu_dot)
+        if geo is None:
+            zero = np.zeros(3)
+            return {"pore": zero, "drained": zero, "friction": zero, "total": zero, "n_panels": 0}
+        n = geo["normals"]
+        pore = -(out["p_pore"] * out["area"]) @ n
+        drained = -(out["sigma"] * out["area"]) @ n
+        fric = out["fric"]
+        friction = np.array([(fric * t).sum() for t in out["t"]])
+        return {
+            "pore": pore,
+            "drained": drained,
+            "friction": friction,
+            "total": pore + drained + friction,
+            "contact_width": geo["b_max"],
+            "contact_length": geo["l_max"],
+            "shape_factor": out["s_gamma"],
+            "n_panels": int(geo["idx"].size),
+        }
+
+    def commit(
+        self,
+        rotation: np.ndarray,
+        position_earth: np.ndarray,
+        nu: np.ndarray,
+        nu_dot: np.ndarray,
+        dt: float,
+    ) -> None:
+        """Accept the pose at the end of a step: advance the bearing loading/unloading history.
+
+        A bottom panel compressed by more than the mobilisation distance delta*B_max beyond its
+        plastic offset flows plastically: the offset follows (U_p = U_b - delta B_max), so the
+        bearing stays at q_max while it penetrates and unloads linearly over delta B_max when it
+        rises. Velocities and ``dt`` are accepted for interface stability (no rate history).
+        """
+        geo = self._contact(np.asarray(rotation, float), np.asarray(position_earth, float))
+        if geo is None:
+            return
+        idx = geo["idx"][geo["bottom"]]
+        depth = geo["depth_normal"][geo["bottom"]]
+        yield_distance = self.mobilisation * geo["b_max"]
+        excess = depth - self.plastic[idx] - yield_distance
+        flowing = excess > 0.0
+        self.plastic[idx[flowing]] = depth[flowing] - yield_distance
+
+    # --- state -------------------------------------------------------------------------
+    def get_state(self) -> dict[str, Any]:
+        """JSON-safe history: plastic offsets of the panels that have yielded (mesh indices)."""
+        nz = np.flatnonzero(self.plastic != 0.0)
+        return {
+            "plastic_panel": self.order[nz].tolist(),
+            "plastic_offset": self.plastic[nz].tolist(),
+        }
+
+    def set_state(self, state: Mapping[str, Any]) -> None:
+        """Restore exactly what ``get_state`` returned."""
+        inverse = np.empty(self.n_panels, dtype=np.intp)
+        inverse[self.order] = np.arange(self.n_panels)
+        plastic = np.zeros(self.n_panels)
+        panels = np.asarray(state["plastic_panel"], dtype=np.intp)
+        if panels.size:
+            plastic[inverse[panels]] = np.asarray(state["plastic_offset"], dtype=float)
+        self.plastic = plastic

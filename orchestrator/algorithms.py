@@ -1,0 +1,156 @@
+"""Co-simulation (coupling) algorithms behind one small interface.
+
+An algorithm advances the coupled system over one macro step ``[t, t + h]`` using the
+system's per-instance primitives (``set_inputs``, ``do_step``, ``get_outputs``, ``get_state``,
+``set_state``, ``free_state``, each one batched FMI call) in ``system.order``. A new algorithm
+is a new subclass of ``CouplingAlgorithm`` registered in ``ALGORITHMS``.
+
+- ``GaussSeidel``: in execution order, each instance takes its inputs from the newest outputs
+  (for the groundsim loop: ship with the structure's and seabed's outputs at t, then seabed
+  with the ship's at t + h, then structure with the seabed's at t + h). First order in h.
+- ``Jacobi``: every instance takes its inputs from the outputs at t, then all step, then all
+  outputs are read. First order in h, parallel in principle, usually a larger error.
+- ``IterativeGaussSeidel``: saves every FMU's state at t, runs a Gauss-Seidel sweep, and while
+  the coupling signals (every connected output) changed more than ``atol + rtol*|value|``
+  between two sweeps, rolls all FMUs back to t and sweeps again; the first instance then sees
+  the others' outputs at t + h from the previous sweep (a fixed-point iteration of the
+  implicit coupling). Stops at ``max_iterations`` sweeps (the step is then counted in
+  ``stats()['unconverged_steps']``). States are freed every step.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from typing import Any
+
+import numpy as np
+
+
+class CouplingAlgorithm(ABC):
+    """Advances a coupled system over one macro step."""
+
+    #: name used in scenarios and the CLI
+    name: str = ""
+    #: whether the algorithm needs fmi2Get/SetFMUstate
+    needs_fmu_state: bool = False
+
+    def setup(self, system: Any) -> None:  # noqa: B027 - optional hook
+        """Called once per run after initialisation."""
+
+    @abstractmethod
+    def step(self, system: Any, t: float, h: float) -> None:
+        """Advance every instance from ``t`` to ``t + h`` and leave their outputs read."""
+
+    def stats(self) -> dict[str, Any]:
+        return {}
+
+
+class GaussSeidel(CouplingAlgorithm):
+    name = "gauss-seidel"
+
+    def step(self, system: Any, t: float, h: float) -> None:
+        for inst in system.order:
+            inst.set_inputs()
+            inst.do_step(t, h)
+            inst.get_outputs()
+
+
+class Jacobi(CouplingAlgorithm):
+    name = "jacobi"
+
+    def step(self, system: Any, t: float, h: float) -> None:
+        order = system.order
+        for inst in order:
+            inst.set_inputs()
+        for inst in order:
+            inst.do_step(t, h)
+        for inst in order:
+            inst.get_outputs()
+
+
+class IterativeGaussSeidel(CouplingAlgorithm):
+    name = "iterative-gauss-seidel"
+    needs_fmu_state = True
+
+    def __init__(
+        self, rtol: float = 1e-6, atol: float = 1e-9, max_iterations: int = 10
+    ) -> None:
+        if not rtol >= 0.0 or not atol >= 0.0 or rtol + atol <= 0.0:
+            raise ValueError(
+                f"iteration tolerances rtol = {rtol!r}, atol = {atol!r} are invalid: "
+                "allowed rtol >= 0, atol >= 0, not both 0"
+            )
+        if int(max_iterations) != max_iterations or max_iterations < 1:
+            raise ValueError(
+                f"max_iterations = {max_iterations!r} is invalid: allowed an integer >= 1"
+            )
+        self.rtol = float(rtol)
+        self.atol = float(atol)
+        self.max_iterations = int(max_iterations)
+        self.setup(None)
+
+    def setup(self, system: Any) -> None:
+        self.iterations = 0
+        self.steps = 0
+        self.unconverged = 0
+        self.worst_iterations = 0
+
+    def step(self, system: Any, t: float, h: float) -> None:
+        order = system.order
+        states = [inst.get_state() for inst in order]
+        try:
+            previous: tuple[np.ndarray, np.ndarray] | None = None
+            k = 0
+            converged = False
+            while k < self.max_iterations:
+                if k:
+                    for inst, state in zip(order, states):
+                        inst.set_state(state)
+                for inst in order:
+                    inst.set_inputs()
+                    inst.do_step(t, h, False)
+                    inst.get_outputs()
+                k += 1
+                current = system.coupling_values()
+                if previous is not None:
+                    real, ints = current
+                    if np.all(
+                        np.abs(real - previous[0]) <= self.atol + self.rtol * np.abs(real)
+                    ) and np.array_equal(ints, previous[1]):
+                        converged = True
+                        break
+                previous = current
+        finally:
+            for inst, state in zip(order, states):
+                inst.free_state(state)
+        self.steps += 1
+        self.iterations += k
+        self.worst_iterations = max(self.worst_iterations, k)
+        if not converged and self.max_iterations > 1:
+            self.unconverged += 1
+
+    def stats(self) -> dict[str, Any]:
+        return {
+            "iterations_mean": self.iterations / self.steps if self.steps else 0.0,
+            "iterations_max": self.worst_iterations,
+            "unconverged_steps": self.unconverged,
+            "rtol": self.rtol,
+            "atol": self.atol,
+            "max_iterations": self.max_iterations,
+        }
+
+
+ALGORITHMS: dict[str, type[CouplingAlgorithm]] = {
+    cls.name: cls for cls in (GaussSeidel, Jacobi, IterativeGaussSeidel)
+}
+
+
+def make_algorithm(name: str, **options: Any) -> CouplingAlgorithm:
+    """The algorithm called ``name`` (see ``ALGORITHMS``) with its options."""
+    key = name.strip().lower().replace("_", "-")
+    if key not in ALGORITHMS:
+        raise ValueError(f"unknown algorithm {name!r}: allowed {', '.join(ALGORITHMS)}")
+    cls = ALGORITHMS[key]
+    if options and cls is not IterativeGaussSeidel:
+        options = {}  # tolerance options only concern the iterative algorithm
+    return cls(**options)

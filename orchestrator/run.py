@@ -1,0 +1,205 @@
+"""Run a scenario: FMI co-simulation through the fmpy master, or the direct mode.
+
+``run_scenario`` is the one entry point of the CLI, master scripts and sweeps. Masters are
+cached per process by system layout (FMU files, connections, order), so a sweep that runs
+many variants of one scenario reuses the same FMU instances (reset between runs).
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from collections import OrderedDict
+from collections.abc import Callable, Mapping
+from pathlib import Path
+from typing import Any
+
+from orchestrator.master import Master
+from orchestrator.results import COMPLETE, INCOMPLETE, RunResult, TimeSeries, write_results
+from orchestrator.scenario import Scenario, ScenarioError, load_scenario
+
+_MASTERS: OrderedDict[tuple[Any, ...], Master] = OrderedDict()
+_MAX_MASTERS = 4
+
+
+def scenario_fmu_paths(
+    scenario: Scenario, fmus: Mapping[str, Path | str] | None = None
+) -> dict[str, Path]:
+    """Instance name -> FMU file: foreign paths as given, our models from ``fmus`` (model ->
+    path) or the build cache (``orchestrator.fmu_build.ensure_fmus``)."""
+    built: Mapping[str, Path | str] | None = fmus
+    out: dict[str, Path] = {}
+    for spec in scenario.fmus:
+        if spec.fmu_path is not None:
+            out[spec.name] = spec.fmu_path
+            continue
+        if built is None or spec.model not in built:
+            from orchestrator.fmu_build import ensure_fmus
+
+            built = {**ensure_fmus(), **(fmus or {})}
+        if spec.model not in built:
+            raise ScenarioError(
+                f"no FMU built for model {spec.model} (instance {spec.name}); built: "
+                + ", ".join(built)
+            )
+        out[spec.name] = Path(built[spec.model])
+    return out
+
+
+def master_for(scenario: Scenario, fmu_paths: Mapping[str, Path]) -> Master:
+    """A (cached) master for this scenario's system layout."""
+    key = (
+        tuple((name, str(Path(p).resolve())) for name, p in fmu_paths.items()),
+        tuple(scenario.add_connections),
+        tuple(scenario.remove_connections),
+        tuple(scenario.master.order or ()),
+        scenario.master.start,
+    )
+    master = _MASTERS.get(key)
+    if master is not None:
+        _MASTERS.move_to_end(key)
+        return master
+    start = scenario.master.start or (
+        scenario.role("ship").name if scenario.role("ship") else None
+    )
+    master = Master(
+        fmu_paths,
+        add=scenario.add_connections,
+        remove=scenario.remove_connections,
+        order=scenario.master.order,
+        start=start,
+    )
+    _MASTERS[key] = master
+    while len(_MASTERS) > _MAX_MASTERS:
+        _, old = _MASTERS.popitem(last=False)
+        old.close()
+    return master
+
+
+def close_masters() -> None:
+    """Free every cached master (FMU instances)."""
+    while _MASTERS:
+        _, m = _MASTERS.popitem()
+        m.close()
+
+
+def _progress_callback(enabled: bool, end_time: float) -> tuple[Callable | None, Callable]:
+    """(callback(t, end), close()) : a tqdm bar with ETA on a terminal, else nothing."""
+    if not enabled or not sys.stderr.isatty():
+        return None, lambda: None
+    try:
+        from tqdm import tqdm
+    except ImportError:  # pragma: no cover - tqdm is a dependency
+        return None, lambda: None
+    bar = tqdm(total=end_time, unit="s sim", desc="simulating", leave=False,
+               bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} s [{elapsed}<{remaining}]")
+
+    def update(t: float, end: float) -> None:
+        bar.n = t
+        bar.refresh()
+
+    return update, bar.close
+
+
+def run_scenario(
+    scenario: Scenario | Path | str,
+    out_dir: Path | str | None = None,
+    *,
+    algorithm: str | None = None,
+    macro_step: float | None = None,
+    direct: bool = False,
+    progress: bool = False,
+    fmus: Mapping[str, Path | str] | None = None,
+    plots: bool = True,
+) -> RunResult:
+    """Run ``scenario`` (a ``Scenario`` or a TOML path); write ``out_dir`` if given.
+
+    ``algorithm`` / ``macro_step`` override the scenario's [master] values (the override is
+    validated like the file). ``direct=True`` runs the in-process direct mode
+    (``orchestrator.direct.run_direct``). ``fmus``: model identifier -> FMU path to use
+    instead of the build cache. FMU failures do not raise: the result is "incomplete" with the
+    error, and what was computed is written. Scenario errors raise ``ScenarioError``.
+    """
+    if not isinstance(scenario, Scenario):
+        scenario = load_scenario(scenario)
+    overrides: dict[str, Any] = {}
+    if algorithm is not None:
+        overrides["master.algorithm"] = algorithm
+    if macro_step is not None:
+        overrides["master.macro_step"] = macro_step
+        if "output_interval" not in scenario.data.get("master", {}):
+            overrides["master.output_interval"] = macro_step
+    if overrides:
+        scenario = scenario.with_values(overrides)
+    m = scenario.master
+    update, close_bar = _progress_callback(progress, m.end_time)
+    try:
+        if direct:
+            result = _run_direct(scenario, update)
+        else:
+            paths = scenario_fmu_paths(scenario, fmus)
+            master = master_for(scenario, paths)
+            result = master.run(
+                m.end_time,
+                m.macro_step,
+                algorithm=m.algorithm,
+                algorithm_options=m.algorithm_options(),
+                parameters={s.name: s.parameters for s in scenario.fmus},
+                start_values={s.name: s.start_values for s in scenario.fmus},
+                tables={f"{s.name}.{k}": v for s in scenario.fmus for k, v in s.tables.items()},
+                output_interval=m.output_interval,
+                progress=update,
+            )
+    finally:
+        close_bar()
+    result.scenario_path = scenario.path
+    result.summary = summary_of(scenario, result)
+    if out_dir is not None:
+        write_results(out_dir, result, plots=plots, scenario=scenario)
+    return result
+
+
+def _run_direct(scenario: Scenario, progress: Callable | None) -> RunResult:
+    from orchestrator import direct  # the lead's module, imported only when asked for
+
+    wall = time.perf_counter()
+    status, error = COMPLETE, None
+    import inspect
+
+    kwargs = {}
+    if progress is not None and "progress" in inspect.signature(direct.run_direct).parameters:
+        kwargs["progress"] = progress
+    try:
+        ts = direct.run_direct(scenario, **kwargs)
+    except ScenarioError:
+        raise
+    except Exception as e:  # the direct mode's own failure: record it like an FMU failure
+        ts, status, error = TimeSeries([], {}), INCOMPLETE, f"direct mode failed: {e}"
+    if isinstance(ts, RunResult):
+        ts.mode = "direct"
+        return ts
+    return RunResult(
+        timeseries=ts,
+        status=status,
+        error=error,
+        wall_time=time.perf_counter() - wall,
+        algorithm="direct",
+        macro_step=scenario.master.macro_step,
+        end_time=scenario.master.end_time,
+        mode="direct",
+    )
+
+
+def summary_of(scenario: Scenario, result: RunResult) -> dict[str, Any] | None:
+    """The summary dictionary (``orchestrator.summary``), or None when it cannot be made."""
+    if len(result.timeseries) == 0:
+        return None
+    try:
+        from orchestrator.summary import summarize
+    except ImportError:
+        return None
+    try:
+        return summarize(scenario, result.timeseries)
+    except (KeyError, ValueError, IndexError) as error:
+        result.stats["summary_error"] = f"{type(error).__name__}: {error}"
+        return None

@@ -1,0 +1,681 @@
+"""Scenario files (TOML): what to simulate, validated before anything runs.
+
+The format is documented in docs/scenarios.md. In short::
+
+    title = "..."
+    [master]     algorithm, macro_step, end_time, output_interval, iteration_tolerance,
+                 iteration_abs_tolerance, max_iterations, order, start
+    [ship]       ShipDynamics parameters by FMU name (+ optional fmu, name, start)
+    [controls]   rudder_angle [rad], thrust_ratio [-]: numbers or [[t, value], ...] tables
+    [seabed]     Seabed parameters (hull particulars copied from [ship] unless given)
+    [structure]  fmu = "BottomStructure" | "TabulatedStructure" | "none" | "path/to.fmu"; params
+    [[fmu]]      extra instances: name, fmu, parameters
+    [connections] add = ["A.x -> B.y", ...], remove = [...]
+
+Every error is a ``ScenarioError`` naming the file, the key path (``ship.breadth``), the value
+and what is allowed. Parameters of the groundsim models are checked against the ``VARIABLES``
+specs of their physics packages (imported lazily); a foreign FMU's against the min/max of its
+modelDescription. Relative file paths (mesh, table CSV, FMU) resolve against the scenario
+file's folder.
+"""
+
+from __future__ import annotations
+
+import copy
+import importlib
+import math
+import sys
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from fmus.common.variables import ParameterError, Variable
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - Python 3.10
+    import tomli as tomllib
+
+#: scenario section -> default model identifier
+ROLE_MODELS = {"ship": "ShipDynamics", "seabed": "Seabed", "structure": "BottomStructure"}
+#: model identifier -> module with its VARIABLES tuple (physics package, FMI-free)
+MODEL_SPECS = {
+    "ShipDynamics": "fmus.ship_dynamics.ship_parameters",
+    "Seabed": "fmus.seabed.seabed_parameters",
+    "BottomStructure": "fmus.bottom_structure.structure_parameters",
+    "TabulatedStructure": "fmus.tabulated_structure.tabulated_parameters",
+}
+#: parameters filled from another role's value unless given: (role, name) -> (role, name)
+ALIASES = {("structure", "hull_breadth"): ("ship", "breadth")}
+#: ShipDynamics inputs set from [controls]
+CONTROLS = ("rudder_angle", "thrust_ratio")
+ALGORITHM_NAMES = ("gauss-seidel", "jacobi", "iterative-gauss-seidel")
+
+MASTER_KEYS = {
+    "algorithm": "coupling algorithm: " + ", ".join(ALGORITHM_NAMES),
+    "macro_step": "communication step [s] > 0",
+    "end_time": "simulated time [s] > 0",
+    "output_interval": "recording interval [s], a whole multiple of macro_step",
+    "iteration_tolerance": "relative tolerance of iterative-gauss-seidel [-]",
+    "iteration_abs_tolerance": "absolute tolerance of iterative-gauss-seidel",
+    "max_iterations": "iteration cap of iterative-gauss-seidel",
+    "order": "explicit execution order (list of instance names)",
+    "start": "instance the topological execution order starts from",
+}
+MASTER_DEFAULTS: dict[str, Any] = {
+    "algorithm": "gauss-seidel",
+    "macro_step": 0.02,
+    "end_time": 40.0,
+    "iteration_tolerance": 1e-6,
+    "iteration_abs_tolerance": 1e-9,
+    "max_iterations": 10,
+}
+#: keys of an FMU section that are not parameters
+RESERVED = ("fmu", "name", "start")
+TOP_KEYS = ("title", "description", "master", "ship", "controls", "seabed", "structure", "fmu",
+            "connections")
+
+
+class ScenarioError(ValueError):
+    """A scenario that cannot run; the message names file, key path, value and what is allowed."""
+
+
+@dataclass
+class MasterSettings:
+    algorithm: str = "gauss-seidel"
+    macro_step: float = 0.02
+    end_time: float = 40.0
+    output_interval: float = 0.02
+    iteration_tolerance: float = 1e-6
+    iteration_abs_tolerance: float = 1e-9
+    max_iterations: int = 10
+    order: list[str] | None = None
+    start: str | None = None
+
+    def algorithm_options(self) -> dict[str, Any]:
+        if self.algorithm != "iterative-gauss-seidel":
+            return {}
+        return {
+            "rtol": self.iteration_tolerance,
+            "atol": self.iteration_abs_tolerance,
+            "max_iterations": self.max_iterations,
+        }
+
+
+@dataclass
+class FmuSpec:
+    """One FMU instance of a scenario."""
+
+    name: str  #: instance name (column prefix in the results)
+    model: str  #: model identifier ("ShipDynamics", ...), or the foreign FMU's identifier
+    role: str | None  #: "ship" | "seabed" | "structure" | None for extra instances
+    section: str  #: key path prefix for messages ("ship", "fmu[1]")
+    fmu_path: Path | None = None  #: a foreign FMU file, or None for our model (built)
+    parameters: dict[str, Any] = field(default_factory=dict)  #: given (and copied) values
+    complete: dict[str, Any] = field(default_factory=dict)  #: every parameter, checked
+    start_values: dict[str, Any] = field(default_factory=dict)  #: input start values
+    tables: dict[str, tuple[list[float], list[float]]] = field(default_factory=dict)
+
+
+@dataclass
+class Scenario:
+    """A validated scenario. ``ship``/``seabed``/``structure`` are complete parameter dicts."""
+
+    path: Path | None
+    title: str
+    master: MasterSettings
+    fmus: list[FmuSpec]
+    add_connections: list[str]
+    remove_connections: list[str]
+    controls: dict[str, Any]
+    data: dict[str, Any]  #: the raw TOML data (for ``with_values``)
+
+    def role(self, role: str) -> FmuSpec | None:
+        for spec in self.fmus:
+            if spec.role == role:
+                return spec
+        return None
+
+    def instance(self, name: str) -> FmuSpec:
+        for spec in self.fmus:
+            if spec.name == name:
+                return spec
+        raise KeyError(f"no instance {name!r}; instances: {', '.join(s.name for s in self.fmus)}")
+
+    @property
+    def ship(self) -> dict[str, Any]:
+        spec = self.role("ship")
+        return dict(spec.complete) if spec else {}
+
+    @property
+    def seabed(self) -> dict[str, Any]:
+        spec = self.role("seabed")
+        return dict(spec.complete) if spec else {}
+
+    @property
+    def structure(self) -> dict[str, Any]:
+        spec = self.role("structure")
+        return dict(spec.complete) if spec else {}
+
+    @property
+    def base_dir(self) -> Path:
+        return self.path.parent if self.path else Path.cwd()
+
+    def with_values(self, values: Mapping[str, Any] | None = None, **kw: Any) -> Scenario:
+        """A new validated scenario with ``{"ship.initial_surge_velocity": 4.0, ...}`` changed.
+
+        Keys are dotted key paths; ``fmu[2].x`` addresses the third [[fmu]] entry.
+        A value of ``None`` removes the key (back to the default).
+        """
+        data = copy.deepcopy(self.data)
+        for key, value in {**(values or {}), **kw}.items():
+            _set_path(data, key, value)
+        return parse_scenario(data, self.path)
+
+
+# --- loading -------------------------------------------------------------------------------------
+def load_scenario(path: Path | str) -> Scenario:
+    """Read and validate a TOML scenario file."""
+    p = Path(path)
+    if not p.is_file():
+        raise ScenarioError(f"{p}: scenario file not found")
+    try:
+        data = tomllib.loads(p.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as error:
+        raise ScenarioError(f"{p}: not valid TOML: {error}") from None
+    return parse_scenario(data, p.resolve())
+
+
+def _set_path(data: dict[str, Any], key: str, value: Any) -> None:
+    parts = key.split(".")
+    node: Any = data
+    for part in parts[:-1]:
+        if part.endswith("]") and "[" in part:
+            name, index = part[:-1].split("[")
+            node = node.setdefault(name, [])[int(index)]
+        else:
+            node = node.setdefault(part, {})
+    if value is None:
+        node.pop(parts[-1], None)
+    else:
+        node[parts[-1]] = value
+
+
+class _Context:
+    def __init__(self, path: Path | None) -> None:
+        self.path = path
+        self.where = str(path) if path else "<scenario>"
+
+    def error(self, key: str, value: Any, allowed: str) -> ScenarioError:
+        shown = "missing" if value is _MISSING else f"= {value!r}"
+        return ScenarioError(f"{self.where}: {key} {shown} is invalid: {allowed}")
+
+    def resolve(self, value: str) -> Path:
+        p = Path(value).expanduser()
+        if not p.is_absolute() and self.path is not None:
+            p = self.path.parent / p
+        return p.resolve()
+
+
+_MISSING = object()
+
+
+def _check_keys(ctx: _Context, table: Any, section: str, allowed: Mapping[str, Any] | list) -> None:
+    if not isinstance(table, dict):
+        raise ctx.error(section, table, "a table ([" + section + "])")
+    unknown = sorted(set(table) - set(allowed))
+    if unknown:
+        raise ScenarioError(
+            f"{ctx.where}: unknown key(s) {', '.join(f'{section}.{k}' if section else k for k in unknown)}; "
+            f"allowed in {'[' + section + ']' if section else 'the top level'}: "
+            + ", ".join(sorted(allowed))
+        )
+
+
+def _number(ctx: _Context, key: str, value: Any, *, positive: bool = False) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise ctx.error(key, value, "a finite number" + (" > 0" if positive else ""))
+    if positive and value <= 0:
+        raise ctx.error(key, value, "a number > 0")
+    return float(value)
+
+
+def _parse_master(ctx: _Context, table: dict[str, Any]) -> MasterSettings:
+    _check_keys(ctx, table, "master", MASTER_KEYS)
+    m = {**MASTER_DEFAULTS, **table}
+    algorithm = m["algorithm"]
+    if not isinstance(algorithm, str) or algorithm.strip().lower().replace("_", "-") not in ALGORITHM_NAMES:
+        raise ctx.error("master.algorithm", algorithm, "one of " + ", ".join(ALGORITHM_NAMES))
+    algorithm = algorithm.strip().lower().replace("_", "-")
+    end_time = _number(ctx, "master.end_time", m["end_time"], positive=True)
+    h = _number(ctx, "master.macro_step", m["macro_step"])
+    if not 0.0 < h <= end_time:
+        raise ctx.error("master.macro_step", m["macro_step"], f"(0, end_time = {end_time:g}] s")
+    n = round(end_time / h)
+    if abs(n * h - end_time) > 1e-9 * end_time:
+        raise ctx.error(
+            "master.end_time", m["end_time"], f"a whole multiple of macro_step = {h:g} s"
+        )
+    interval = _number(ctx, "master.output_interval", m.get("output_interval", h), positive=True)
+    k = round(interval / h)
+    if k < 1 or abs(k * h - interval) > 1e-9 * interval:
+        raise ctx.error(
+            "master.output_interval", m.get("output_interval"),
+            f"a whole multiple of macro_step = {h:g} s (e.g. {h:g}, {2 * h:g}, {5 * h:g})",
+        )
+    rtol = _number(ctx, "master.iteration_tolerance", m["iteration_tolerance"])
+    atol = _number(ctx, "master.iteration_abs_tolerance", m["iteration_abs_tolerance"])
+    if rtol < 0 or atol < 0 or rtol + atol == 0:
+        raise ctx.error("master.iteration_tolerance", rtol, ">= 0 (with iteration_abs_tolerance >= 0, not both 0)")
+    iters = m["max_iterations"]
+    if isinstance(iters, bool) or not isinstance(iters, int) or iters < 1:
+        raise ctx.error("master.max_iterations", iters, "an integer >= 1")
+    order = m.get("order")
+    if order is not None and (not isinstance(order, list) or not all(isinstance(x, str) for x in order)):
+        raise ctx.error("master.order", order, "a list of instance names")
+    start = m.get("start")
+    if start is not None and not isinstance(start, str):
+        raise ctx.error("master.start", start, "an instance name")
+    return MasterSettings(algorithm, h, end_time, interval, rtol, atol, iters, order, start)
+
+
+# --- parameter specs ------------------------------------------------------------------------------
+_SPEC_CACHE: dict[str, dict[str, Variable]] = {}
+
+
+def model_variables(model: str) -> dict[str, Variable]:
+    """Name -> Variable of one of our models (physics package specs, imported lazily)."""
+    if model in _SPEC_CACHE:
+        return _SPEC_CACHE[model]
+    variables = None
+    module_name = MODEL_SPECS.get(model)
+    if module_name:
+        try:
+            variables = importlib.import_module(module_name).VARIABLES
+        except ImportError:
+            variables = None
+    if variables is None:
+        variables = _slave_variables(model)
+    if variables is None:
+        raise KeyError(model)
+    _SPEC_CACHE[model] = {v.name: v for v in variables}
+    return _SPEC_CACHE[model]
+
+
+def _slave_variables(model: str) -> tuple[Variable, ...] | None:
+    """VARIABLES of the slave class whose MODEL_NAME is ``model`` (fallback discovery)."""
+    from orchestrator.fmu_build import fmu_sources
+
+    for folder, script in fmu_sources().items():
+        text = script.read_text(encoding="utf-8")
+        if f'MODEL_NAME = "{model}"' in text or f"MODEL_NAME = '{model}'" in text:
+            module = importlib.import_module(f"fmus.{folder}.{script.stem}")
+            for obj in vars(module).values():
+                if getattr(obj, "MODEL_NAME", None) == model and hasattr(obj, "VARIABLES"):
+                    return tuple(obj.VARIABLES)
+    return None
+
+
+def known_models() -> list[str]:
+    from orchestrator.fmu_build import fmu_sources
+
+    names = set(MODEL_SPECS)
+    for script in fmu_sources().values():
+        for line in script.read_text(encoding="utf-8").splitlines():
+            s = line.strip()
+            if s.startswith("MODEL_NAME"):
+                names.add(s.split("=", 1)[1].strip().strip("\"'"))
+    available = []
+    for name in sorted(names):
+        try:
+            model_variables(name)
+            available.append(name)
+        except KeyError:
+            pass
+    return available
+
+
+@dataclass(frozen=True)
+class _ForeignVariable(Variable):
+    """A variable read from a foreign modelDescription (its unit may be any string)."""
+
+    def __post_init__(self) -> None:  # no unit-table check for foreign FMUs
+        pass
+
+
+def foreign_variables(path: Path) -> tuple[str, dict[str, Variable]]:
+    """(model identifier, name -> Variable) from a foreign FMU's modelDescription."""
+    from fmpy import read_model_description
+
+    md = read_model_description(str(path))
+    if md.coSimulation is None:
+        raise ValueError("it has no co-simulation interface")
+    out: dict[str, Variable] = {}
+    for v in md.modelVariables:
+        if v.causality not in ("parameter", "input", "output"):
+            continue
+        unit = v.unit or (v.declaredType.unit if v.declaredType else None) or "1"
+        lo = float(v.min) if v.min is not None else None
+        hi = float(v.max) if v.max is not None else None
+        start: Any = v.start
+        if v.type == "Real" and start is not None:
+            start = float(start)
+        elif v.type == "Integer" and start is not None:
+            start = int(start)
+        elif v.type == "Boolean" and isinstance(start, str):
+            start = start.strip().lower() in ("true", "1")
+        out[v.name] = _ForeignVariable(
+            v.name, v.causality, v.description or v.name, start=start, unit=unit,
+            type=v.type if v.type in ("Real", "Integer", "Boolean", "String") else "Real",
+            minimum=lo, maximum=hi,
+        )
+    return md.coSimulation.modelIdentifier, out
+
+
+# --- value checks ---------------------------------------------------------------------------
+def _coerce(ctx: _Context, key: str, var: Variable, value: Any) -> Any:
+    """TOML value -> the variable's type (lists of numbers become blank-separated strings)."""
+    if var.type == "Real":
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            if isinstance(value, str) and value.strip().lower() in ("nan", "auto") and var.auto:
+                return math.nan
+            raise ctx.error(key, value, f"a number, allowed {var.allowed_text()}")
+        return float(value)
+    if var.type == "Integer":
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ctx.error(key, value, "an integer")
+        return value
+    if var.type == "Boolean":
+        if not isinstance(value, bool):
+            raise ctx.error(key, value, "true or false")
+        return value
+    if isinstance(value, list) and all(
+        isinstance(x, (int, float)) and not isinstance(x, bool) for x in value
+    ):
+        return " ".join(f"{float(x):g}" for x in value)
+    if not isinstance(value, str):
+        raise ctx.error(key, value, var.allowed_text())
+    return value
+
+
+def _check_value(ctx: _Context, key: str, var: Variable, value: Any) -> None:
+    try:
+        var.check(value)
+    except ParameterError as error:
+        allowed = error.allowed
+        hint = _scale_hint(var, value)
+        raise ScenarioError(
+            f"{ctx.where}: {key} = {value!r} is invalid: allowed {allowed}{hint}"
+        ) from None
+    except (TypeError, ValueError):
+        raise ctx.error(key, value, var.allowed_text()) from None
+
+
+def _scale_hint(var: Variable, value: Any) -> str:
+    """' (looks like mm: ...)' when value/1000 would be in range for a length in metres."""
+    if var.type != "Real" or var.unit != "m" or not isinstance(value, (int, float)):
+        return ""
+    x = float(value)
+    for factor, unit in ((1000.0, "mm"), (100.0, "cm")):
+        y = x / factor
+        try:
+            var.check(y)
+        except ParameterError:
+            continue
+        return f" (looks like {unit}: {var.name} is in metres, {x:g} {unit} = {y:g} m)"
+    return ""
+
+
+# --- sections -------------------------------------------------------------------------------------
+def _parse_fmu_section(
+    ctx: _Context, table: dict[str, Any], section: str, role: str | None, default_model: str | None
+) -> FmuSpec | None:
+    if not isinstance(table, dict):
+        raise ctx.error(section, table, "a table")
+    fmu = table.get("fmu", default_model)
+    if fmu is None:
+        raise ctx.error(f"{section}.fmu", _MISSING, "a model name (" + ", ".join(known_models()) + ") or an FMU path")
+    if not isinstance(fmu, str) or not fmu.strip():
+        raise ctx.error(f"{section}.fmu", fmu, "a model name or an FMU path")
+    if fmu.strip().lower() == "none":
+        extra = sorted(set(table) - {"fmu"})
+        if extra:
+            raise ScenarioError(
+                f"{ctx.where}: [{section}] has fmu = \"none\" but sets {', '.join(extra)}"
+            )
+        return None
+    fmu_path = None
+    if fmu.lower().endswith(".fmu") or "/" in fmu or "\\" in fmu:
+        fmu_path = ctx.resolve(fmu)
+        if not fmu_path.is_file():
+            raise ctx.error(f"{section}.fmu", fmu, f"an existing FMU file (looked at {fmu_path})")
+        try:
+            model, variables = foreign_variables(fmu_path)
+        except Exception as error:
+            raise ctx.error(f"{section}.fmu", fmu, f"a readable FMI 2.0 FMU ({error})") from None
+    else:
+        model = fmu.strip()
+        try:
+            variables = model_variables(model)
+        except KeyError:
+            raise ctx.error(
+                f"{section}.fmu", fmu,
+                "one of " + ", ".join(known_models() + ["none"]) + ", or a path to an .fmu file",
+            ) from None
+    name = table.get("name", model)
+    if not isinstance(name, str) or not name.isidentifier():
+        raise ctx.error(f"{section}.name", name, "an identifier (letters, digits, underscore)")
+    params = {n: v for n, v in variables.items() if v.causality == "parameter"}
+    inputs = {n: v for n, v in variables.items() if v.causality == "input"}
+    spec = FmuSpec(name=name, model=model, role=role, section=section, fmu_path=fmu_path)
+    for key, value in table.items():
+        if key in RESERVED:
+            continue
+        if key not in params:
+            hint = ""
+            if key in inputs:
+                hint = f" ({key} is an input: set its start value in {section}.start)"
+            raise ScenarioError(
+                f"{ctx.where}: unknown key {section}.{key}{hint}; allowed in [{section}]: "
+                + ", ".join(sorted((*RESERVED, *params)))
+            )
+        var = params[key]
+        value = _coerce(ctx, f"{section}.{key}", var, value)
+        if var.type == "String" and (key.endswith("_file") or key.endswith("_path")) and value:
+            resolved = ctx.resolve(value)
+            if not resolved.is_file():
+                raise ctx.error(f"{section}.{key}", value, f"an existing file (looked at {resolved})")
+            value = str(resolved)
+        _check_value(ctx, f"{section}.{key}", var, value)
+        spec.parameters[key] = value
+    start = table.get("start", {})
+    if not isinstance(start, dict):
+        raise ctx.error(f"{section}.start", start, "a table of input start values")
+    for key, value in start.items():
+        if key not in inputs:
+            raise ScenarioError(
+                f"{ctx.where}: unknown key {section}.start.{key}; inputs of {model}: "
+                + ", ".join(sorted(inputs))
+            )
+        spec.start_values[key] = _coerce(ctx, f"{section}.start.{key}", inputs[key], value)
+    spec.complete = {n: spec.parameters.get(n, v.start) for n, v in params.items()}
+    return spec
+
+
+def _parse_controls(ctx: _Context, table: dict[str, Any], ship: FmuSpec | None) -> dict[str, Any]:
+    _check_keys(ctx, table, "controls", {k: None for k in CONTROLS})
+    limits = {"rudder_angle": (-math.radians(45.0), math.radians(45.0), "rad"),
+              "thrust_ratio": (-1.0, 2.0, "-")}
+    out: dict[str, Any] = {}
+    for key, value in table.items():
+        lo, hi, unit = limits[key]
+        allowed = f"[{lo:g}, {hi:g}] {unit}, or a table [[t, value], ...] with increasing t"
+        if isinstance(value, list):
+            if not value or not all(
+                isinstance(r, list) and len(r) == 2
+                and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in r)
+                for r in value
+            ):
+                raise ctx.error(f"controls.{key}", value, allowed)
+            ts = [float(r[0]) for r in value]
+            vs = [float(r[1]) for r in value]
+            if any(b <= a for a, b in zip(ts, ts[1:])) or not all(lo <= v <= hi for v in vs):
+                raise ctx.error(f"controls.{key}", value, allowed)
+            out[key] = (ts, vs)
+        else:
+            x = _number(ctx, f"controls.{key}", value)
+            if not lo <= x <= hi:
+                raise ctx.error(f"controls.{key}", value, allowed)
+            out[key] = x
+    if out and ship is None:
+        raise ScenarioError(f"{ctx.where}: [controls] needs a [ship]")
+    if ship is not None:
+        for key, value in out.items():
+            if isinstance(value, tuple):
+                ship.tables[key] = value
+                ship.start_values[key] = value[1][0]
+            else:
+                ship.start_values[key] = value
+    return out
+
+
+def _copy_shared(specs: list[FmuSpec], variables: dict[str, dict[str, Variable]]) -> None:
+    """Fill parameters not given from earlier roles: same name (ship -> seabed -> structure,
+    ship -> extra instances) and the explicit ``ALIASES``."""
+    by_role = {s.role: s for s in specs if s.role}
+    ship = by_role.get("ship")
+    sources = {
+        "seabed": [ship],
+        "structure": [ship, by_role.get("seabed")],
+        None: [ship],
+    }
+    for spec in specs:
+        if spec.role == "ship" or spec.fmu_path is not None:
+            continue
+        params = variables[spec.name]
+        for src in sources[spec.role]:
+            if src is None:
+                continue
+            src_vars = variables[src.name]
+            for name, var in params.items():
+                if var.causality != "parameter" or name in spec.parameters:
+                    continue
+                other = src_vars.get(name)
+                if other is not None and other.causality == "parameter" and other.unit == var.unit:
+                    spec.parameters[name] = src.complete[name]
+        for (role, name), (src_role, src_name) in ALIASES.items():
+            src = by_role.get(src_role)
+            if spec.role == role and name in params and name not in spec.parameters and src:
+                if src_name in src.complete:
+                    spec.parameters[name] = src.complete[src_name]
+        spec.complete = {
+            n: spec.parameters.get(n, v.start) for n, v in params.items() if v.causality == "parameter"
+        }
+
+
+def _sanity(ctx: _Context, specs: list[FmuSpec]) -> None:
+    """Checks a user needs beyond the per-parameter ranges."""
+    for spec in specs:
+        p = spec.complete
+        if spec.model == "ShipDynamics":
+            u = p.get("initial_surge_velocity", 0.0)
+            if u < 0:
+                raise ctx.error(
+                    f"{spec.section}.initial_surge_velocity", u,
+                    "a speed >= 0 m/s (a negative surge speed sails the ship astern, away from "
+                    "the grounding; give the speed ahead)",
+                )
+            if {"length_pp", "breadth", "draught"} <= set(p):
+                if not p["breadth"] < p["length_pp"]:
+                    raise ctx.error(
+                        f"{spec.section}.breadth", p["breadth"],
+                        f"less than length_pp = {p['length_pp']:g} m",
+                    )
+                if not p["draught"] < p["breadth"]:
+                    raise ctx.error(
+                        f"{spec.section}.draught", p["draught"],
+                        f"less than breadth = {p['breadth']:g} m",
+                    )
+        if spec.model == "Seabed" and p.get("seabed_type") == "rock":
+            d = p.get("rock_depth")
+            if d is not None and not d > 0:
+                raise ctx.error(
+                    f"{spec.section}.rock_depth", d,
+                    "> 0 m: the rock tip must be below the still-water surface (depth positive down)",
+                )
+
+
+def parse_scenario(data: Mapping[str, Any], path: Path | str | None = None) -> Scenario:
+    """Validate scenario ``data`` (a parsed TOML mapping); ``path`` names it in messages and
+    anchors relative paths."""
+    path = Path(path).resolve() if path is not None else None
+    ctx = _Context(path)
+    data = dict(data)
+    _check_keys(ctx, data, "", TOP_KEYS)
+    title = data.get("title", path.stem if path else "scenario")
+    if not isinstance(title, str):
+        raise ctx.error("title", title, "a string")
+    master = _parse_master(ctx, data.get("master", {}))
+    specs: list[FmuSpec] = []
+    for role in ("ship", "seabed", "structure"):
+        if role not in data:
+            continue
+        spec = _parse_fmu_section(ctx, data[role], role, role, ROLE_MODELS[role])
+        if spec is not None:
+            specs.append(spec)
+    if "ship" not in data and not data.get("fmu"):
+        raise ctx.error("ship", _MISSING, "a [ship] section (ShipDynamics parameters)")
+    extra = data.get("fmu", [])
+    if not isinstance(extra, list):
+        raise ctx.error("fmu", extra, "an array of tables ([[fmu]])")
+    for i, table in enumerate(extra):
+        if not isinstance(table, dict) or "name" not in table:
+            raise ctx.error(f"fmu[{i}].name", _MISSING, "an instance name for every [[fmu]]")
+        if "fmu" not in table:
+            raise ctx.error(f"fmu[{i}].fmu", _MISSING, "a model name or an FMU path")
+        spec = _parse_fmu_section(ctx, table, f"fmu[{i}]", None, None)
+        if spec is not None:
+            specs.append(spec)
+    names = [s.name for s in specs]
+    dupes = sorted({n for n in names if names.count(n) > 1})
+    if dupes:
+        raise ScenarioError(
+            f"{ctx.where}: instance name(s) {', '.join(dupes)} used twice; give each a unique 'name'"
+        )
+    variables: dict[str, dict[str, Variable]] = {}
+    for s in specs:
+        if s.fmu_path is None:
+            variables[s.name] = model_variables(s.model)
+    _copy_shared(specs, variables)
+    for s in specs:  # the copied values are checked too (a copied value may be out of range)
+        if s.fmu_path is None:
+            for name, value in s.parameters.items():
+                _check_value(ctx, f"{s.section}.{name}", variables[s.name][name], value)
+    controls = _parse_controls(ctx, data.get("controls", {}), next((s for s in specs if s.role == "ship"), None))
+    conns = data.get("connections", {})
+    _check_keys(ctx, conns, "connections", {"add": None, "remove": None})
+    add, remove = conns.get("add", []), conns.get("remove", [])
+    for key, value in (("add", add), ("remove", remove)):
+        if not isinstance(value, list) or not all(isinstance(x, str) for x in value):
+            raise ctx.error(f"connections.{key}", value, 'a list of "A.output -> B.input" strings')
+        for text in value:
+            _check_connection_text(ctx, f"connections.{key}", text, names)
+    if master.order is not None and sorted(master.order) != sorted(names):
+        raise ctx.error("master.order", master.order, "every instance exactly once: " + ", ".join(names))
+    if master.start is not None and master.start not in names:
+        raise ctx.error("master.start", master.start, "one of " + ", ".join(names))
+    _sanity(ctx, specs)
+    return Scenario(path, title, master, specs, list(add), list(remove), controls, data)
+
+
+def _check_connection_text(ctx: _Context, key: str, text: str, names: list[str]) -> None:
+    from orchestrator.connections import Connection, CouplingError
+
+    try:
+        c = Connection.parse(text)
+    except CouplingError as error:
+        raise ScenarioError(f"{ctx.where}: {key}: {error}") from None
+    for inst in (c.source_instance, c.target_instance):
+        if inst not in names:
+            raise ctx.error(key, text, f"connections between the instances {', '.join(names)}")

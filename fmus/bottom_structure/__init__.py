@@ -1,0 +1,1 @@
+"""BottomStructure: closed-form upper-bound mechanics of a double bottom raked by a rock."""

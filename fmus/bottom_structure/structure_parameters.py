@@ -1,0 +1,223 @@
+"""Ports and parameters of the BottomStructure FMU (FMI-free; also used by the direct mode).
+
+Defaults are the double bottom of the project's hard-grounding reference case
+(shared/validation/README.md section 3). Ports are exactly those of DESIGN.md section 2.
+Cross-parameter checks (sigma_u >= sigma_y, girders inside the hull) live in
+``BottomStructureModel`` so that the FMU and the direct mode reject the same input.
+"""
+
+from __future__ import annotations
+
+import math
+
+from fmus.common.variables import (
+    Variable,
+    boolean_output,
+    parameter,
+    real_input,
+    real_output,
+)
+
+SPLIT_ANGLE_MODELS = ("minimum_resistance", "constant")
+
+PARAMETERS: tuple[Variable, ...] = (
+    parameter(
+        "outer_bottom_thickness",
+        0.017,
+        "m",
+        "outer bottom plate thickness",
+        minimum=0.0,
+        min_exclusive=True,
+    ),
+    parameter(
+        "inner_bottom_thickness",
+        0.015,
+        "m",
+        "inner bottom plate thickness",
+        minimum=0.0,
+        min_exclusive=True,
+    ),
+    parameter(
+        "stiffener_spacing",
+        0.8,
+        "m",
+        "spacing of the longitudinal stiffeners of both skins (smeared into the plating)",
+        minimum=0.0,
+        min_exclusive=True,
+    ),
+    parameter(
+        "outer_stiffener_area",
+        0.003,
+        "m2",
+        "cross-section area of one outer-bottom longitudinal stiffener (0 = unstiffened)",
+        minimum=0.0,
+    ),
+    parameter(
+        "inner_stiffener_area",
+        0.003,
+        "m2",
+        "cross-section area of one inner-bottom longitudinal stiffener (0 = unstiffened)",
+        minimum=0.0,
+    ),
+    parameter(
+        "double_bottom_height",
+        2.0,
+        "m",
+        "double-bottom height (outer to inner bottom)",
+        minimum=0.0,
+        min_exclusive=True,
+    ),
+    parameter(
+        "girder_positions",
+        "-13.8 -9.2 -4.6 0 4.6 9.2 13.8",
+        "",
+        "transverse positions y [m, body frame, starboard positive] of the longitudinal "
+        "girders, numbers separated by blanks or commas (empty = no girders)",
+    ),
+    parameter(
+        "girder_thickness",
+        0.014,
+        "m",
+        "web thickness of the longitudinal girders",
+        minimum=0.0,
+    ),
+    parameter(
+        "floor_spacing",
+        3.2,
+        "m",
+        "spacing of the transverse floors",
+        minimum=0.0,
+        min_exclusive=True,
+    ),
+    parameter(
+        "first_floor_position",
+        0.0,
+        "m",
+        "body-frame x of one floor; the others follow at multiples of floor_spacing",
+    ),
+    parameter("floor_thickness", 0.012, "m", "web thickness of the floors", minimum=0.0),
+    parameter(
+        "yield_stress",
+        315.0e6,
+        "Pa",
+        "yield stress sigma_y of the steel",
+        minimum=0.0,
+        min_exclusive=True,
+    ),
+    parameter(
+        "ultimate_stress",
+        490.0e6,
+        "Pa",
+        "ultimate tensile stress sigma_u of the steel (>= yield_stress)",
+        minimum=0.0,
+        min_exclusive=True,
+    ),
+    parameter(
+        "fracture_strain",
+        0.10,
+        "1",
+        "uniaxial fracture strain of the plating",
+        minimum=0.0,
+        maximum=1.0,
+        min_exclusive=True,
+    ),
+    parameter(
+        "friction_coefficient",
+        0.3,
+        "1",
+        "Coulomb friction coefficient rock/steel",
+        minimum=0.0,
+        maximum=1.0,
+    ),
+    parameter(
+        "rock_tip_radius",
+        1.0,
+        "m",
+        "radius of the rounded tip of the conical rock",
+        minimum=0.0,
+    ),
+    parameter(
+        "rock_semi_apex_angle",
+        math.pi / 4.0,
+        "rad",
+        "semi-apex angle of the conical rock",
+        minimum=0.0,
+        maximum=math.pi / 2.0,
+        min_exclusive=True,
+        max_exclusive=True,
+    ),
+    parameter(
+        "split_angle_model",
+        "minimum_resistance",
+        "",
+        "'minimum_resistance': split angle minimising the total resistance at every step; "
+        "'constant': constant_split_angle (sensitivity studies)",
+        choices=SPLIT_ANGLE_MODELS,
+    ),
+    parameter(
+        "constant_split_angle",
+        math.pi / 6.0,
+        "rad",
+        "split angle used when split_angle_model = 'constant'",
+        minimum=0.0,
+        maximum=math.pi / 2.0,
+        min_exclusive=True,
+        max_exclusive=True,
+    ),
+    parameter(
+        "hull_breadth",
+        32.2,
+        "m",
+        "moulded breadth (girders must lie within +-B/2)",
+        minimum=0.0,
+        min_exclusive=True,
+    ),
+    parameter(
+        "velocity_regularisation",
+        0.01,
+        "m/s",
+        "speed below which the resistance fades smoothly to zero (no division by speed)",
+        minimum=0.0,
+        min_exclusive=True,
+    ),
+)
+
+INPUTS: tuple[Variable, ...] = (
+    real_input("penetration", "m", "penetration of the rock tip into the hull (>= 0)"),
+    real_input("contact_point_x", "m", "contact point x (body frame)"),
+    real_input("contact_point_y", "m", "contact point y (body frame)"),
+    real_input("contact_point_z", "m", "contact point z (body frame)"),
+    real_input(
+        "contact_velocity_x",
+        "m/s",
+        "x velocity of the hull material point at the contact relative to the seabed (body)",
+    ),
+    real_input(
+        "contact_velocity_y",
+        "m/s",
+        "y velocity of the hull material point at the contact relative to the seabed (body)",
+    ),
+    real_input(
+        "contact_velocity_z",
+        "m/s",
+        "z velocity of the hull material point at the contact relative to the seabed (body)",
+    ),
+)
+
+OUTPUTS: tuple[Variable, ...] = (
+    real_output("contact_force_x", "N", "contact force on the hull, x (body frame)"),
+    real_output("contact_force_y", "N", "contact force on the hull, y (body frame)"),
+    real_output("contact_force_z", "N", "contact force on the hull, z (body frame, down)"),
+    real_output("dissipated_energy", "J", "energy dissipated by plastic work and fracture"),
+    real_output("friction_energy", "J", "energy dissipated by friction rock/steel"),
+    real_output("damage_length", "m", "length (body x extent) of the damaged bottom"),
+    real_output("damage_width", "m", "width (body y extent) of the damaged bottom"),
+    real_output("max_penetration", "m", "largest penetration reached so far"),
+    real_output("split_angle", "rad", "split angle of the torn plating (last step)"),
+    boolean_output("inner_bottom_breached", "true once the inner bottom has been torn"),
+)
+
+VARIABLES: tuple[Variable, ...] = PARAMETERS + INPUTS + OUTPUTS
+
+INPUT_NAMES = tuple(v.name for v in INPUTS)
+OUTPUT_NAMES = tuple(v.name for v in OUTPUTS)

@@ -1,0 +1,108 @@
+"""Pore-water force of a half-buried circular cylinder against Pedersen's closed form.
+
+Reference: Pedersen (1994) eqs. (9)-(12): a circular section of diameter B pressed into the soil
+with velocity U and acceleration A carries F_p = 1/2 C_m V_R kappa per unit length, C_m = 1,
+V_R = pi B^2/4, kappa = rho_w (1+e)/e A + rho_w g/k_e U, 1/k_e = 1/k + b |w_a|. Integrating the
+local pressure p = kappa (B/2) cos(alpha) of eq. (9) with the non-linear (Engelund) term taken
+at each panel's own inflow speed U cos(alpha) is the same as using the flux-weighted average
+inflow |w_a| = U * int cos^3 / int cos^2 = 8 U/(3 pi) in kappa; that is the reference here.
+The panel sum over a regular n-gon converges to the circle as 1 - (pi/n)^2/6.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import trimesh
+
+from fmus.common.constants import GRAVITY
+from fmus.common.frames import rotation_body_to_earth
+from fmus.seabed.hull_mesh import HullMesh
+from fmus.seabed.soft_soil import SoftSeabed
+
+DIAMETER = 2.0
+LENGTH = 10.0
+BED_DEPTH = 10.0
+#: flat bed: the toe far north of the body
+FLAT_BED = {"seabed_toe_north": 1.0e4, "seabed_toe_depth": BED_DEPTH, "seabed_break_depth": 0.0}
+
+
+def cylinder(sections: int) -> HullMesh:
+    """Closed cylinder along body x, axis at body z = 0; vertices at +-90 deg (the bed line)."""
+    mesh = trimesh.creation.cylinder(radius=DIAMETER / 2, height=LENGTH, sections=sections)
+    mesh.apply_transform(trimesh.transformations.rotation_matrix(math.pi / 2, [0, 1, 0]))
+    return HullMesh(mesh.vertices, mesh.faces, "cylinder")
+
+
+def pore_force(soil: SoftSeabed, velocity: float, acceleration: float) -> np.ndarray:
+    """Pore force with the cylinder axis on the bed surface, moving down (into the soil)."""
+    nu = np.array([0.0, 0.0, velocity, 0.0, 0.0, 0.0])
+    nu_dot = np.array([0.0, 0.0, acceleration, 0.0, 0.0, 0.0])
+    pose = rotation_body_to_earth(0.0, 0.0, 0.0), np.array([0.0, 0.0, BED_DEPTH])
+    return soil.components(*pose, nu, nu_dot)["pore"]
+
+
+def closed_form(soil: SoftSeabed, velocity: float, acceleration: float) -> float:
+    e = soil.parameters["soil_void_ratio"]
+    rho = soil.parameters["soil_pore_water_density"]
+    w_a = 8.0 * velocity / (3.0 * math.pi)
+    k_e = 1.0 / (1.0 / soil.permeability + soil.nonlinear_factor * w_a)
+    kappa = rho * (1.0 + e) / e * acceleration + rho * GRAVITY / k_e * velocity
+    c_m, v_r = 1.0, math.pi * DIAMETER**2 / 4.0
+    return 0.5 * c_m * v_r * LENGTH * kappa
+
+
+@pytest.fixture(scope="module")
+def soil128() -> SoftSeabed:
+    return SoftSeabed(FLAT_BED, cylinder(128))
+
+
+POLYGON_128 = math.sin(math.pi / 128) / (math.pi / 128)  # n-gon / circle for cos^2, n = 128
+
+
+@pytest.mark.parametrize(
+    ("velocity", "acceleration"),
+    [(0.0, 2.0), (1.0e-3, 0.0), (0.5, 0.0), (0.3, -0.4), (2.0, 5.0)],
+    ids=["inertia only", "Darcy (slow)", "non-linear Darcy", "decelerating", "fast"],
+)
+def test_half_buried_circle_matches_half_cm_vr_kappa(soil128, velocity, acceleration):
+    force = pore_force(soil128, velocity, acceleration)
+    expected = closed_form(soil128, velocity, acceleration)
+    assert expected > 0.0
+    # vertical, upward on the hull (body z down), no side force by symmetry
+    assert abs(force[0]) + abs(force[1]) < 1e-9 * abs(force[2])
+    # the 128-gon carries the circle's force to within (pi/128)^2/6 = 1.0e-4 (+ the cos^3 sum
+    # of the non-linear term, of the same order)
+    assert -force[2] == pytest.approx(expected, rel=2.0e-4)
+    if velocity * soil128.nonlinear_factor < 1e-3 * (1.0 / soil128.permeability):
+        # linear in the normal motion: the n-gon's force is known exactly
+        assert -force[2] == pytest.approx(expected * POLYGON_128, rel=1e-6)
+
+
+def test_panel_integration_converges_at_second_order():
+    errors = []
+    for n in (32, 64, 128):
+        soil = SoftSeabed(FLAT_BED, cylinder(n))
+        errors.append(abs(-pore_force(soil, 0.2, 1.0)[2] / closed_form(soil, 0.2, 1.0) - 1.0))
+    assert errors[0] / errors[1] == pytest.approx(4.0, rel=0.02)
+    assert errors[1] / errors[2] == pytest.approx(4.0, rel=0.02)
+
+
+def test_no_pore_force_when_withdrawing(soil128):
+    """Pressure is compressive only: a section pulled out of the soil gets no suction."""
+    force = pore_force(soil128, -0.5, 0.0)
+    assert np.all(force == 0.0)
+
+
+def test_engelund_permeability_and_nonlinear_factor_formulas(soil128):
+    """Eqs. (2)-(3) of Pedersen (1994) for the default sand (d = 0.2 mm, e = 0.7, rounded)."""
+    p = soil128.parameters
+    e, d, nu_w = p["soil_void_ratio"], p["soil_grain_diameter"], p["soil_pore_water_viscosity"]
+    assert soil128.permeability == pytest.approx(
+        e**2 * (1 + e) / 1000.0 * GRAVITY * d**2 / nu_w, rel=1e-12
+    )
+    assert soil128.nonlinear_factor == pytest.approx(2.8 * (1 + e) ** 2 / e**3 / (GRAVITY * d))
+    # Darcy permeability of a fine-to-medium sand: 1e-4 .. 1e-3 m/s (e.g. Das, Table 5.2)
+    assert 1.0e-4 < soil128.permeability < 1.0e-3

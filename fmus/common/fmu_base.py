@@ -284,7 +284,9 @@ class GroundsimSlave(Fmi2Slave):
         cosim.set("canSerializeFMUstate", "true")
         cosim.set("canBeInstantiatedOnlyOncePerProcess", "false")
         cosim.set("canInterpolateInputs", "false")
-        cosim.set("needsExecutionTool", "false")
+        # true, as pythonfmu sets it: the FMU runs only with a Python installation (numpy,
+        # scipy) in the host, which is an execution tool in the sense of FMI 2.0 section 4.3.1
+        cosim.set("needsExecutionTool", "true")
         for tag in ("ModelVariables", "ModelStructure"):
             node = root.find(tag)
             if node is not None:

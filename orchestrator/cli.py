@@ -1,0 +1,171 @@
+"""The ``groundsim`` command line.
+
+    groundsim run SCENARIO [--out DIR] [--algorithm NAME] [--step H] [--direct] [--no-plots]
+    groundsim plot RESULTS_DIR
+    groundsim build-fmus --out DIR
+
+User errors (bad scenario, missing file) print one line ``groundsim: error: ...`` and exit
+with status 2, without a traceback; a run that ends incomplete exits with status 1 after
+writing what it computed. A progress bar with ETA is shown on a terminal; logs are quiet
+unless ``-v``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from orchestrator.algorithms import ALGORITHMS
+
+EXIT_INCOMPLETE = 1
+EXIT_USAGE = 2
+
+#: summary rows of the results table: key, label, unit, scale
+_TABLE = (
+    ("stopping_distance", "stopping distance", "m", 1.0),
+    ("max_penetration", "max penetration", "m", 1.0),
+    ("damage_length", "damage length", "m", 1.0),
+    ("damage_width", "damage width", "m", 1.0),
+    ("dissipated_energy", "dissipated energy", "MJ", 1e-6),
+    ("friction_energy", "friction energy", "MJ", 1e-6),
+    ("initial_kinetic_energy", "initial kinetic energy", "MJ", 1e-6),
+    ("energy_balance_error", "energy balance error", "%", 100.0),
+    ("inner_bottom_breached", "inner bottom breached", "", 1.0),
+    ("final_heel", "final heel", "deg", 57.29577951308232),
+    ("final_trim", "final trim", "deg", 57.29577951308232),
+    ("max_bow_rise", "max bow rise", "m", 1.0),
+)
+
+
+def summary_table(summary: dict[str, Any]) -> str:
+    """A short aligned text table of the summary values."""
+    lines = []
+    for key, label, unit, scale in _TABLE:
+        if key not in summary:
+            continue
+        value = summary[key]
+        if isinstance(value, bool) or value is None:
+            text = str(value).lower() if value is not None else "n/a"
+        else:
+            text = f"{float(value) * scale:.4g}"
+        lines.append(f"  {label:<24} {text:>12} {unit}")
+    return "\n".join(lines)
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="groundsim", description="Two-way coupled ship grounding co-simulation."
+    )
+    p.add_argument("-v", "--verbose", action="store_true", help="show log messages")
+    sub = p.add_subparsers(dest="command", required=True)
+    r = sub.add_parser("run", help="run a scenario file (TOML)")
+    r.add_argument("scenario", type=Path)
+    r.add_argument(
+        "--out", type=Path, default=None, help="results folder (default: results/<name>)"
+    )
+    r.add_argument(
+        "--algorithm",
+        choices=sorted(ALGORITHMS),
+        default=None,
+        help="coupling algorithm (overrides [master].algorithm)",
+    )
+    r.add_argument("--step", type=float, default=None, help="macro step [s] (overrides the file)")
+    r.add_argument("--direct", action="store_true", help="direct mode (no FMI)")
+    r.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    pl = sub.add_parser("plot", help="(re)draw the plots of a results folder")
+    pl.add_argument("results", type=Path)
+    b = sub.add_parser("build-fmus", help="build every FMU from source")
+    b.add_argument("--out", type=Path, required=True)
+    return p
+
+
+class _UserError(Exception):
+    pass
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from orchestrator.run import run_scenario
+    from orchestrator.scenario import load_scenario
+
+    scenario = load_scenario(args.scenario)
+    out = args.out or Path("results") / args.scenario.stem
+    result = run_scenario(
+        scenario,
+        out,
+        algorithm=args.algorithm,
+        macro_step=args.step,
+        direct=args.direct,
+        progress=True,
+        plots=not args.no_plots,
+    )
+    mode = "direct" if args.direct else f"FMI, {result.algorithm}"
+    print(
+        f"{scenario.title}: {result.status} ({mode}, macro step {result.macro_step:g} s, "
+        f"wall {result.wall_time:.2f} s)"
+    )
+    if result.summary:
+        print(summary_table(result.summary))
+    print(f"results in {out}")
+    if not result.complete:
+        print(f"groundsim: run incomplete: {result.error}", file=sys.stderr)
+        return EXIT_INCOMPLETE
+    return 0
+
+
+def _cmd_plot(args: argparse.Namespace) -> int:
+    from orchestrator.plots import plot_results
+    from orchestrator.results import read_results
+    from orchestrator.scenario import ScenarioError, load_scenario
+
+    try:
+        ts, summary, record = read_results(args.results)
+    except FileNotFoundError as error:
+        raise _UserError(str(error)) from None
+    scenario = None
+    if record.get("scenario") and Path(record["scenario"]).is_file():
+        try:
+            scenario = load_scenario(record["scenario"])
+        except ScenarioError:
+            scenario = None  # the file changed since the run: plot without its particulars
+    if len(ts) < 2:
+        raise _UserError(f"{args.results}: fewer than two output rows, nothing to plot")
+    for path in plot_results(ts, args.results, scenario=scenario, summary=summary):
+        print(path)
+    return 0
+
+
+def _cmd_build(args: argparse.Namespace) -> int:
+    from orchestrator.fmu_build import build_all
+
+    for path in build_all(args.out):
+        print(path)
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``groundsim`` console script; returns the exit status."""
+    args = _parser().parse_args(argv)
+    logging.basicConfig(
+        level=logging.DEBUG if args.verbose else logging.WARNING,
+        format="%(levelname)s %(name)s: %(message)s",
+    )
+    from orchestrator.connections import CouplingError
+    from orchestrator.scenario import ScenarioError
+
+    commands = {"run": _cmd_run, "plot": _cmd_plot, "build-fmus": _cmd_build}
+    try:
+        return commands[args.command](args)
+    except (ScenarioError, CouplingError, _UserError, FileNotFoundError) as error:
+        print(f"groundsim: error: {error}", file=sys.stderr)
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        print("groundsim: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

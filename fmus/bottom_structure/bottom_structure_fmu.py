@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 from fmus.bottom_structure.bottom_structure_model import BottomStructureModel
@@ -43,12 +44,11 @@ class BottomStructure(GroundsimSlave):
         if self.model is not None and self._failure is None:
             v = self.values
             i = self._in
-            try:
-                force = self.model.force(
-                    v[i[0]], (v[i[1]], v[i[2]], v[i[3]]), (v[i[4]], v[i[5]], v[i[6]])
-                )
-            except (TypeError, ValueError):
-                return  # non-finite or incomplete inputs: do_step reports them
+            if not math.isfinite(sum([v[k] for k in i])):
+                return  # non-finite inputs: do_step rejects them with a message
+            force = self.model.force(
+                v[i[0]], (v[i[1]], v[i[2]], v[i[3]]), (v[i[4]], v[i[5]], v[i[6]])
+            )
             for ref, f in zip(self._out[:3], force):
                 v[ref] = float(f)
 

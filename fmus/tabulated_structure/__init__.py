@@ -1,0 +1,1 @@
+"""TabulatedStructure: double-bottom resistance read from force-penetration tables (e.g. FE)."""

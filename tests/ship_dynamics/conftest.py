@@ -1,0 +1,26 @@
+"""Fixtures of the ShipDynamics tests: a ShipModel factory and zero loads."""
+
+from __future__ import annotations
+
+import pytest
+
+from fmus.common.variables import check_parameters
+from fmus.ship_dynamics.ship_model import ShipModel
+from fmus.ship_dynamics.ship_parameters import VARIABLES
+
+ZERO_LOADS = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+
+
+@pytest.fixture
+def make_ship():
+    """``make_ship(**overrides)`` -> ShipModel of the reference ship with those parameters."""
+
+    def make(**overrides) -> ShipModel:
+        return ShipModel(check_parameters(VARIABLES, overrides))
+
+    return make
+
+
+@pytest.fixture
+def zero_loads():
+    return ZERO_LOADS

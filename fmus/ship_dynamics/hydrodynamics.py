@@ -80,8 +80,8 @@ def ittc57_friction(reynolds: float) -> float:
 
 
 def watanabe_form_factor(length: float, breadth: float, draught: float, cb: float) -> float:
-    """Form factor k = -0.095 + 25.6 C_B / ((L/B)^2 sqrt(B/T)) (Watanabe, as given in
-    Molland, Turnock & Hudson 2011, Ship Resistance and Propulsion, section 4.4)."""
+    """Form factor k = -0.095 + 25.6 C_B / ((L/B)^2 sqrt(B/T)) (Watanabe, as quoted in
+    Molland, Turnock & Hudson 2011, Ship Resistance and Propulsion)."""
     return -0.095 + 25.6 * cb / ((length / breadth) ** 2 * math.sqrt(breadth / draught))
 
 
@@ -92,7 +92,8 @@ def fujii_lift_slope(aspect_ratio: float) -> float:
 
 
 def dnv_rudder_area(length: float, breadth: float, draught: float) -> float:
-    """Minimum rudder area A_R = L T / 100 (1 + 25 (B/L)^2) [m2] (DNV rules, Pt.3 Ch.14)."""
+    """Minimum rudder area A_R = L T / 100 (1 + 25 (B/L)^2) [m2] (DNV rules for ships,
+    minimum rudder area; recalled, see docs/theory_ship_dynamics.md section 8)."""
     return length * draught / 100.0 * (1.0 + 25.0 * (breadth / length) ** 2)
 
 

@@ -72,9 +72,7 @@ class IterativeGaussSeidel(CouplingAlgorithm):
     name = "iterative-gauss-seidel"
     needs_fmu_state = True
 
-    def __init__(
-        self, rtol: float = 1e-6, atol: float = 1e-9, max_iterations: int = 10
-    ) -> None:
+    def __init__(self, rtol: float = 1e-6, atol: float = 1e-9, max_iterations: int = 10) -> None:
         if not rtol >= 0.0 or not atol >= 0.0 or rtol + atol <= 0.0:
             raise ValueError(
                 f"iteration tolerances rtol = {rtol!r}, atol = {atol!r} are invalid: "

@@ -312,7 +312,9 @@ class Master:
             inst.instantiate()
 
     # --- logging ---------------------------------------------------------------------------
-    def _on_log(self, env: Any, instance: bytes, status: int, category: bytes, message: bytes) -> None:
+    def _on_log(
+        self, env: Any, instance: bytes, status: int, category: bytes, message: bytes
+    ) -> None:
         name = instance.decode("utf-8", "replace") if instance else "?"
         text = message.decode("utf-8", "replace") if message else ""
         self._messages.append((name, int(status), text))
@@ -368,8 +370,12 @@ class Master:
                 lo = self._real_slot[(name, reals[0].name)]
                 view = self.real_signals[lo : lo + len(reals)]
                 inst.get_calls.append(
-                    (inst._get_real, _vr_array([v.valueReference for v in reals]), len(reals),
-                     view.ctypes.data_as(dbl_p))
+                    (
+                        inst._get_real,
+                        _vr_array([v.valueReference for v in reals]),
+                        len(reals),
+                        view.ctypes.data_as(dbl_p),
+                    )
                 )
             for t in _INT_TYPES:
                 ints = per_inst_int[name][t]
@@ -377,19 +383,31 @@ class Master:
                     lo = self._int_slot[(name, ints[0].name)]
                     view = self.int_signals[lo : lo + len(ints)]
                     inst.get_calls.append(
-                        (inst._get_int[t], _vr_array([v.valueReference for v in ints]), len(ints),
-                         view.ctypes.data_as(int_p))
+                        (
+                            inst._get_int[t],
+                            _vr_array([v.valueReference for v in ints]),
+                            len(ints),
+                            view.ctypes.data_as(int_p),
+                        )
                     )
         self._coupling_real = np.array(
-            sorted({self._real_slot[(c.source_instance, c.source_name)]
+            sorted(
+                {
+                    self._real_slot[(c.source_instance, c.source_name)]
                     for c in self.graph.connections
-                    if (c.source_instance, c.source_name) in self._real_slot}),
+                    if (c.source_instance, c.source_name) in self._real_slot
+                }
+            ),
             dtype=np.intp,
         )
         self._coupling_int = np.array(
-            sorted({self._int_slot[(c.source_instance, c.source_name)]
+            sorted(
+                {
+                    self._int_slot[(c.source_instance, c.source_name)]
                     for c in self.graph.connections
-                    if (c.source_instance, c.source_name) in self._int_slot}),
+                    if (c.source_instance, c.source_name) in self._int_slot
+                }
+            ),
             dtype=np.intp,
         )
         self._table_targets: dict[tuple[str, str], int] = {}
@@ -422,7 +440,7 @@ class Master:
                     reals.append((v.valueReference, self._real_slot[key]))
                 elif v.type in _INT_TYPES:
                     ints[v.type].append((v.valueReference, self._int_slot[key]))
-            for (iname, vname) in tables:
+            for iname, vname in tables:
                 if iname != name:
                     continue
                 v = variables[vname]
@@ -433,17 +451,29 @@ class Master:
             if reals:
                 buf = np.zeros(len(reals))
                 inst.set_calls.append(
-                    (inst._set_real, _vr_array([vr for vr, _ in reals]), len(reals),
-                     buf.ctypes.data_as(dbl_p), np.array([s for _, s in reals], dtype=np.intp),
-                     buf, self.real_signals)
+                    (
+                        inst._set_real,
+                        _vr_array([vr for vr, _ in reals]),
+                        len(reals),
+                        buf.ctypes.data_as(dbl_p),
+                        np.array([s for _, s in reals], dtype=np.intp),
+                        buf,
+                        self.real_signals,
+                    )
                 )
             for t in _INT_TYPES:
                 if ints[t]:
                     buf = np.zeros(len(ints[t]), dtype=np.int32)
                     inst.set_calls.append(
-                        (inst._set_int[t], _vr_array([vr for vr, _ in ints[t]]), len(ints[t]),
-                         buf.ctypes.data_as(int_p), np.array([s for _, s in ints[t]], dtype=np.intp),
-                         buf, self.int_signals)
+                        (
+                            inst._set_int[t],
+                            _vr_array([vr for vr, _ in ints[t]]),
+                            len(ints[t]),
+                            buf.ctypes.data_as(int_p),
+                            np.array([s for _, s in ints[t]], dtype=np.intp),
+                            buf,
+                            self.int_signals,
+                        )
                     )
 
     def coupling_values(self) -> tuple[np.ndarray, np.ndarray]:
@@ -525,7 +555,9 @@ class Master:
             raise ValueError(f"macro_step = {macro_step!r} s is invalid: allowed (0, inf) s")
         span = float(end_time) - float(start_time)
         if not span > 0.0:
-            raise ValueError(f"end_time = {end_time!r} s must be after start_time = {start_time!r} s")
+            raise ValueError(
+                f"end_time = {end_time!r} s must be after start_time = {start_time!r} s"
+            )
         n_steps = round(span / h)
         if abs(n_steps * h - span) > 1e-9 * max(1.0, span):
             raise ValueError(
@@ -593,8 +625,8 @@ class Master:
                 if (n + 1) % every == 0:
                     rec_real[rows] = real_signals[:n_ro]
                     rec_int[rows] = int_signals[:n_io]
-                    for j, (slot, _, _) in enumerate(table_slots):
-                        rec_tab[rows, j] = real_signals[slot]
+                    for j, (_, tt, vv) in enumerate(table_slots):
+                        rec_tab[rows, j] = np.interp(t0 + (n + 1) * h, tt, vv)
                     rows += 1
                 if progress is not None and (n + 1) % report == 0:
                     progress(t0 + (n + 1) * h, end_time)
@@ -648,13 +680,17 @@ class Master:
             port = self.graph.port(c.target_instance, c.target_name)
             if port.causality != "input" or port.type != "Real":
                 raise CouplingError(f"table target {target} must be a Real input")
-            fed = [x for x in self.graph.inputs_of(c.target_instance) if x.target_name == c.target_name]
+            fed = [
+                x for x in self.graph.inputs_of(c.target_instance) if x.target_name == c.target_name
+            ]
             if fed:
                 raise CouplingError(f"table target {target} is already fed by {fed[0].source}")
             tt = np.asarray(tt, dtype=float)
             vv = np.asarray(vv, dtype=float)
             if tt.ndim != 1 or tt.shape != vv.shape or len(tt) < 1 or np.any(np.diff(tt) <= 0):
-                raise ValueError(f"table for {target}: times must increase strictly, one value each")
+                raise ValueError(
+                    f"table for {target}: times must increase strictly, one value each"
+                )
             out[(c.target_instance, c.target_name)] = (tt, vv)
         return out
 

@@ -133,7 +133,8 @@ def plot_results(
     ax.set_ylabel("north [m]")
     ax.set_aspect("equal", adjustable="datalim")
     ax.grid(True, alpha=0.3)
-    ax.legend(loc="best", fontsize=8)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(loc="best", fontsize=8)
     ax.set_title("Track in plan view")
     fig.tight_layout()
     written.append(_save(fig, out / "track.png"))

@@ -255,6 +255,8 @@ def read_results(out_dir: Path | str) -> tuple[TimeSeries, dict[str, Any], dict[
     if not (out / "timeseries.csv").is_file():
         raise FileNotFoundError(f"{out} is not a results folder: no timeseries.csv")
     ts = TimeSeries.read_csv(out / "timeseries.csv", out / "units.json")
-    summary = json.loads((out / "summary.json").read_text()) if (out / "summary.json").is_file() else {}
+    summary = (
+        json.loads((out / "summary.json").read_text()) if (out / "summary.json").is_file() else {}
+    )
     record = json.loads((out / "run.json").read_text()) if (out / "run.json").is_file() else {}
     return ts, summary, record

@@ -59,9 +59,7 @@ def master_for(scenario: Scenario, fmu_paths: Mapping[str, Path]) -> Master:
     if master is not None:
         _MASTERS.move_to_end(key)
         return master
-    start = scenario.master.start or (
-        scenario.role("ship").name if scenario.role("ship") else None
-    )
+    start = scenario.master.start or (scenario.role("ship").name if scenario.role("ship") else None)
     master = Master(
         fmu_paths,
         add=scenario.add_connections,
@@ -91,8 +89,13 @@ def _progress_callback(enabled: bool, end_time: float) -> tuple[Callable | None,
         from tqdm import tqdm
     except ImportError:  # pragma: no cover - tqdm is a dependency
         return None, lambda: None
-    bar = tqdm(total=end_time, unit="s sim", desc="simulating", leave=False,
-               bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} s [{elapsed}<{remaining}]")
+    bar = tqdm(
+        total=end_time,
+        unit="s sim",
+        desc="simulating",
+        leave=False,
+        bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} s [{elapsed}<{remaining}]",
+    )
 
     def update(t: float, end: float) -> None:
         bar.n = t

@@ -73,8 +73,17 @@ MASTER_DEFAULTS: dict[str, Any] = {
 }
 #: keys of an FMU section that are not parameters
 RESERVED = ("fmu", "name", "start")
-TOP_KEYS = ("title", "description", "master", "ship", "controls", "seabed", "structure", "fmu",
-            "connections")
+TOP_KEYS = (
+    "title",
+    "description",
+    "master",
+    "ship",
+    "controls",
+    "seabed",
+    "structure",
+    "fmu",
+    "connections",
+)
 
 
 class ScenarioError(ValueError):
@@ -245,7 +254,10 @@ def _parse_master(ctx: _Context, table: dict[str, Any]) -> MasterSettings:
     _check_keys(ctx, table, "master", MASTER_KEYS)
     m = {**MASTER_DEFAULTS, **table}
     algorithm = m["algorithm"]
-    if not isinstance(algorithm, str) or algorithm.strip().lower().replace("_", "-") not in ALGORITHM_NAMES:
+    if (
+        not isinstance(algorithm, str)
+        or algorithm.strip().lower().replace("_", "-") not in ALGORITHM_NAMES
+    ):
         raise ctx.error("master.algorithm", algorithm, "one of " + ", ".join(ALGORITHM_NAMES))
     algorithm = algorithm.strip().lower().replace("_", "-")
     end_time = _number(ctx, "master.end_time", m["end_time"], positive=True)
@@ -261,18 +273,25 @@ def _parse_master(ctx: _Context, table: dict[str, Any]) -> MasterSettings:
     k = round(interval / h)
     if k < 1 or abs(k * h - interval) > 1e-9 * interval:
         raise ctx.error(
-            "master.output_interval", m.get("output_interval"),
+            "master.output_interval",
+            m.get("output_interval"),
             f"a whole multiple of macro_step = {h:g} s (e.g. {h:g}, {2 * h:g}, {5 * h:g})",
         )
     rtol = _number(ctx, "master.iteration_tolerance", m["iteration_tolerance"])
     atol = _number(ctx, "master.iteration_abs_tolerance", m["iteration_abs_tolerance"])
     if rtol < 0 or atol < 0 or rtol + atol == 0:
-        raise ctx.error("master.iteration_tolerance", rtol, ">= 0 (with iteration_abs_tolerance >= 0, not both 0)")
+        raise ctx.error(
+            "master.iteration_tolerance",
+            rtol,
+            ">= 0 (with iteration_abs_tolerance >= 0, not both 0)",
+        )
     iters = m["max_iterations"]
     if isinstance(iters, bool) or not isinstance(iters, int) or iters < 1:
         raise ctx.error("master.max_iterations", iters, "an integer >= 1")
     order = m.get("order")
-    if order is not None and (not isinstance(order, list) or not all(isinstance(x, str) for x in order)):
+    if order is not None and (
+        not isinstance(order, list) or not all(isinstance(x, str) for x in order)
+    ):
         raise ctx.error("master.order", order, "a list of instance names")
     start = m.get("start")
     if start is not None and not isinstance(start, str):
@@ -366,9 +385,14 @@ def foreign_variables(path: Path) -> tuple[str, dict[str, Variable]]:
         elif v.type == "Boolean" and isinstance(start, str):
             start = start.strip().lower() in ("true", "1")
         out[v.name] = _ForeignVariable(
-            v.name, v.causality, v.description or v.name, start=start, unit=unit,
+            v.name,
+            v.causality,
+            v.description or v.name,
+            start=start,
+            unit=unit,
             type=v.type if v.type in ("Real", "Integer", "Boolean", "String") else "Real",
-            minimum=lo, maximum=hi,
+            minimum=lo,
+            maximum=hi,
         )
     return md.coSimulation.modelIdentifier, out
 
@@ -435,14 +459,18 @@ def _parse_fmu_section(
         raise ctx.error(section, table, "a table")
     fmu = table.get("fmu", default_model)
     if fmu is None:
-        raise ctx.error(f"{section}.fmu", _MISSING, "a model name (" + ", ".join(known_models()) + ") or an FMU path")
+        raise ctx.error(
+            f"{section}.fmu",
+            _MISSING,
+            "a model name (" + ", ".join(known_models()) + ") or an FMU path",
+        )
     if not isinstance(fmu, str) or not fmu.strip():
         raise ctx.error(f"{section}.fmu", fmu, "a model name or an FMU path")
     if fmu.strip().lower() == "none":
         extra = sorted(set(table) - {"fmu"})
         if extra:
             raise ScenarioError(
-                f"{ctx.where}: [{section}] has fmu = \"none\" but sets {', '.join(extra)}"
+                f'{ctx.where}: [{section}] has fmu = "none" but sets {", ".join(extra)}'
             )
         return None
     fmu_path = None
@@ -460,7 +488,8 @@ def _parse_fmu_section(
             variables = model_variables(model)
         except KeyError:
             raise ctx.error(
-                f"{section}.fmu", fmu,
+                f"{section}.fmu",
+                fmu,
                 "one of " + ", ".join(known_models() + ["none"]) + ", or a path to an .fmu file",
             ) from None
     name = table.get("name", model)
@@ -485,7 +514,9 @@ def _parse_fmu_section(
         if var.type == "String" and (key.endswith("_file") or key.endswith("_path")) and value:
             resolved = ctx.resolve(value)
             if not resolved.is_file():
-                raise ctx.error(f"{section}.{key}", value, f"an existing file (looked at {resolved})")
+                raise ctx.error(
+                    f"{section}.{key}", value, f"an existing file (looked at {resolved})"
+                )
             value = str(resolved)
         _check_value(ctx, f"{section}.{key}", var, value)
         spec.parameters[key] = value
@@ -505,15 +536,18 @@ def _parse_fmu_section(
 
 def _parse_controls(ctx: _Context, table: dict[str, Any], ship: FmuSpec | None) -> dict[str, Any]:
     _check_keys(ctx, table, "controls", {k: None for k in CONTROLS})
-    limits = {"rudder_angle": (-math.radians(45.0), math.radians(45.0), "rad"),
-              "thrust_ratio": (-1.0, 2.0, "-")}
+    limits = {
+        "rudder_angle": (-math.radians(45.0), math.radians(45.0), "rad"),
+        "thrust_ratio": (-1.0, 2.0, "-"),
+    }
     out: dict[str, Any] = {}
     for key, value in table.items():
         lo, hi, unit = limits[key]
         allowed = f"[{lo:g}, {hi:g}] {unit}, or a table [[t, value], ...] with increasing t"
         if isinstance(value, list):
             if not value or not all(
-                isinstance(r, list) and len(r) == 2
+                isinstance(r, list)
+                and len(r) == 2
                 and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in r)
                 for r in value
             ):
@@ -570,7 +604,9 @@ def _copy_shared(specs: list[FmuSpec], variables: dict[str, dict[str, Variable]]
                 if src_name in src.complete:
                     spec.parameters[name] = src.complete[src_name]
         spec.complete = {
-            n: spec.parameters.get(n, v.start) for n, v in params.items() if v.causality == "parameter"
+            n: spec.parameters.get(n, v.start)
+            for n, v in params.items()
+            if v.causality == "parameter"
         }
 
 
@@ -582,26 +618,30 @@ def _sanity(ctx: _Context, specs: list[FmuSpec]) -> None:
             u = p.get("initial_surge_velocity", 0.0)
             if u < 0:
                 raise ctx.error(
-                    f"{spec.section}.initial_surge_velocity", u,
+                    f"{spec.section}.initial_surge_velocity",
+                    u,
                     "a speed >= 0 m/s (a negative surge speed sails the ship astern, away from "
                     "the grounding; give the speed ahead)",
                 )
             if {"length_pp", "breadth", "draught"} <= set(p):
                 if not p["breadth"] < p["length_pp"]:
                     raise ctx.error(
-                        f"{spec.section}.breadth", p["breadth"],
+                        f"{spec.section}.breadth",
+                        p["breadth"],
                         f"less than length_pp = {p['length_pp']:g} m",
                     )
                 if not p["draught"] < p["breadth"]:
                     raise ctx.error(
-                        f"{spec.section}.draught", p["draught"],
+                        f"{spec.section}.draught",
+                        p["draught"],
                         f"less than breadth = {p['breadth']:g} m",
                     )
         if spec.model == "Seabed" and p.get("seabed_type") == "rock":
             d = p.get("rock_depth")
             if d is not None and not d > 0:
                 raise ctx.error(
-                    f"{spec.section}.rock_depth", d,
+                    f"{spec.section}.rock_depth",
+                    d,
                     "> 0 m: the rock tip must be below the still-water surface (depth positive down)",
                 )
 
@@ -652,7 +692,9 @@ def parse_scenario(data: Mapping[str, Any], path: Path | str | None = None) -> S
         if s.fmu_path is None:
             for name, value in s.parameters.items():
                 _check_value(ctx, f"{s.section}.{name}", variables[s.name][name], value)
-    controls = _parse_controls(ctx, data.get("controls", {}), next((s for s in specs if s.role == "ship"), None))
+    controls = _parse_controls(
+        ctx, data.get("controls", {}), next((s for s in specs if s.role == "ship"), None)
+    )
     conns = data.get("connections", {})
     _check_keys(ctx, conns, "connections", {"add": None, "remove": None})
     add, remove = conns.get("add", []), conns.get("remove", [])
@@ -662,7 +704,9 @@ def parse_scenario(data: Mapping[str, Any], path: Path | str | None = None) -> S
         for text in value:
             _check_connection_text(ctx, f"connections.{key}", text, names)
     if master.order is not None and sorted(master.order) != sorted(names):
-        raise ctx.error("master.order", master.order, "every instance exactly once: " + ", ".join(names))
+        raise ctx.error(
+            "master.order", master.order, "every instance exactly once: " + ", ".join(names)
+        )
     if master.start is not None and master.start not in names:
         raise ctx.error("master.start", master.start, "one of " + ", ".join(names))
     _sanity(ctx, specs)

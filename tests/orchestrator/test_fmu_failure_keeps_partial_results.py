@@ -1,0 +1,73 @@
+"""An FMU error mid-run ends the run cleanly: partial rows kept, status "incomplete", the FMU's
+own logged message in the error, and the master usable again afterwards (reset)."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from orchestrator.master import Master
+from orchestrator.results import TimeSeries, read_results, write_results
+
+PARAMS = {"A": {"mass": 1.0}, "B": {"mass": 2.0, "stiffness": 4.0, "x0": 0.1}}
+
+
+@pytest.fixture(scope="module")
+def master(toy_fmus):
+    m = Master({"A": toy_fmus["ToyMass"], "B": toy_fmus["ToySpring"]})
+    yield m
+    m.close()
+
+
+@pytest.mark.parametrize("algorithm", ["gauss-seidel", "jacobi", "iterative-gauss-seidel"])
+def test_failure_mid_run_keeps_rows_and_message(master: Master, algorithm: str, tmp_path) -> None:
+    params = {"A": PARAMS["A"], "B": {**PARAMS["B"], "fail_time": 0.5}}
+    r = master.run(1.0, 0.01, parameters=params, output_interval=0.05, algorithm=algorithm)
+    assert r.status == "incomplete"
+    assert "FMU B" in r.error and "fmi2DoStep" in r.error
+    assert "toy spring broke at t = 0.5 s as requested" in r.error  # the FMU's own log
+    assert r.timeseries.time[-1] == pytest.approx(0.5)
+    assert len(r.timeseries) == 11
+    complete = master.run(1.0, 0.01, parameters=PARAMS, output_interval=0.05, algorithm=algorithm)
+    np.testing.assert_array_equal(r.timeseries["A.x_a"], complete.timeseries["A.x_a"][:11])
+
+    write_results(tmp_path, r, plots=False)
+    ts, summary, record = read_results(tmp_path)
+    assert record["status"] == "incomplete"
+    assert "toy spring broke" in record["error"]
+    assert record["output_rows"] == 11
+    np.testing.assert_array_equal(ts["A.x_a"], r.timeseries["A.x_a"])
+
+
+def test_bad_parameter_fails_initialisation_with_the_located_message(master: Master) -> None:
+    r = master.run(1.0, 0.01, parameters={"B": {"mass": -1.0}})
+    assert r.status == "incomplete"
+    assert "parameter 'mass' = -1.0 kg is invalid: allowed (0, inf) kg" in r.error
+    assert len(r.timeseries) == 0
+    good = master.run(1.0, 0.01, parameters=PARAMS)  # the fatal instance was re-instantiated
+    assert good.complete, good.error
+
+
+def test_unknown_variable_is_a_setup_error(master: Master) -> None:
+    with pytest.raises(ValueError, match="B has no parameter 'massa'"):
+        master.run(1.0, 0.01, parameters={"B": {"massa": 1.0}})
+    assert master.run(1.0, 0.01, parameters=PARAMS).complete
+
+
+def test_csv_round_trip_is_exact(tmp_path) -> None:
+    rng = np.random.default_rng(1)
+    ts = TimeSeries(
+        np.arange(5) * 0.1,
+        {"X.a": rng.normal(size=5), "X.b": rng.normal(size=5)},
+        {"X.a": "m", "X.b": "N"},
+    )
+    ts.write_csv(tmp_path / "t.csv", tmp_path / "u.json")
+    back = TimeSeries.read_csv(tmp_path / "t.csv", tmp_path / "u.json")
+    np.testing.assert_array_equal(back.time, ts.time)
+    for n in ts.names:
+        np.testing.assert_array_equal(back[n], ts[n])
+    assert back.units == ts.units
+    assert json.loads((tmp_path / "u.json").read_text()) == ts.units
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["t.csv", "u.json"]  # no temp files

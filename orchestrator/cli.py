@@ -80,6 +80,9 @@ def _parser() -> argparse.ArgumentParser:
     pl.add_argument("results", type=Path)
     b = sub.add_parser("build-fmus", help="build every FMU from source")
     b.add_argument("--out", type=Path, required=True)
+    from orchestrator.sweep_runner import add_sweep_commands
+
+    add_sweep_commands(sub)  # sweep, report (orchestrator/sweep_runner.py)
     return p
 
 
@@ -158,7 +161,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     commands = {"run": _cmd_run, "plot": _cmd_plot, "build-fmus": _cmd_build}
     try:
-        return commands[args.command](args)
+        return commands.get(args.command, getattr(args, "func", None))(args)
     except (ScenarioError, CouplingError, _UserError, FileNotFoundError) as error:
         print(f"groundsim: error: {error}", file=sys.stderr)
         return EXIT_USAGE

@@ -19,16 +19,6 @@ from typing import Any
 from fmus.common.constants import GRAVITY, SEAWATER_KINEMATIC_VISCOSITY
 from fmus.common.variables import ParameterError
 
-#: Gauss-Legendre nodes/weights on [-1, 1] for the cross-flow drag integral over the length
-_GAUSS_NODES = (
-    -0.9324695142031521, -0.6612093864662645, -0.2386191860831969,
-    0.2386191860831969, 0.6612093864662645, 0.9324695142031521,
-)  # fmt: skip
-_GAUSS_WEIGHTS = (
-    0.1713244923791704, 0.3607615730481386, 0.4679139345726910,
-    0.4679139345726910, 0.3607615730481386, 0.1713244923791704,
-)  # fmt: skip
-
 
 def _pick(value: float, default: float) -> float:
     """The parameter value, or ``default`` where the parameter is NaN (auto)."""
@@ -72,6 +62,31 @@ def clarke_derivatives(
         "n_v": -s * (0.5 + 2.4 * draught / length),
         "n_r": -s * (0.25 + 0.039 * b_t - 0.56 * b_l),
     }
+
+
+def cross_flow_integrals(v: float, r: float, length: float) -> tuple[float, float]:
+    """Exact integrals over x in [-L/2, L/2] of |v + x r|(v + x r) and x |v + x r|(v + x r).
+
+    Closed form of the strip cross-flow drag (constant draught and drag coefficient), derived in
+    docs/theory_ship_dynamics.md section 6.2: where the local velocity keeps one sign over the
+    length the integrands are polynomials; where it changes sign the antiderivatives in
+    s = v + x r are used with 1/r = L/(s2 - s1), well conditioned because then
+    |s2 - s1| = |s1| + |s2|. No division by a vanishing speed.
+    """
+    half = 0.5 * length
+    s1 = v - half * r
+    s2 = v + half * r
+    if s1 * s2 >= 0.0:
+        total = s1 + s2
+        sign = 1.0 if total > 0.0 else (-1.0 if total < 0.0 else 0.0)
+        l3 = length * length * length
+        return sign * (v * v * length + r * r * l3 / 12.0), sign * v * r * l3 / 6.0
+    scale = length / (s2 - s1)
+    f2 = abs(s2) * s2 * s2
+    f1 = abs(s1) * s1 * s1
+    force = (f2 - f1) / 3.0 * scale
+    moment = ((f2 * s2 - f1 * s1) / 4.0 - v * (f2 - f1) / 3.0) * scale * scale
+    return force, moment
 
 
 def ittc57_friction(reynolds: float) -> float:
@@ -124,8 +139,7 @@ class HydroCoefficients:
     n_v: float
     n_r: float
     cross_flow: float  # 0.5 rho T C_D
-    cross_flow_x: tuple[float, ...]  # quadrature points along the length
-    cross_flow_w: tuple[float, ...]  # quadrature weights (sum = length)
+    length: float
     z_hull: float  # roll lever of the hull lateral force (z, down)
     resistance: float  # k of X = -k u|u|
     thrust_nominal: float  # thrust at thrust_ratio = 1 (resistance at the initial speed)
@@ -243,7 +257,6 @@ def derive_coefficients(p: dict[str, Any]) -> HydroCoefficients:
     rudder_area = _pick(p["rudder_area"], dnv_rudder_area(length, breadth, draught))
     aspect = p["rudder_aspect_ratio"]
     rudder_height = math.sqrt(aspect * rudder_area)
-    scale = 0.5 * length
     return HydroCoefficients(
         rho=rho,
         mass=mass,
@@ -268,8 +281,7 @@ def derive_coefficients(p: dict[str, Any]) -> HydroCoefficients:
         n_v=half_rho * length**3 * d["n_v"],
         n_r=half_rho * length**4 * d["n_r"],
         cross_flow=half_rho * draught * p["cross_flow_drag_coefficient"],
-        cross_flow_x=tuple(scale * x for x in _GAUSS_NODES),
-        cross_flow_w=tuple(scale * w for w in _GAUSS_WEIGHTS),
+        length=length,
         z_hull=_pick(p["hull_lateral_force_depth"], 0.5 * draught),
         resistance=resistance,
         thrust_nominal=thrust_nominal,

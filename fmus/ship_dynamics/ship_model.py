@@ -22,7 +22,11 @@ from typing import Any
 
 import numpy as np
 
-from fmus.ship_dynamics.hydrodynamics import HydroCoefficients, derive_coefficients
+from fmus.ship_dynamics.hydrodynamics import (
+    HydroCoefficients,
+    cross_flow_integrals,
+    derive_coefficients,
+)
 from fmus.ship_dynamics.ship_parameters import OUTPUT_NAMES
 
 Loads = tuple[Sequence[float], Sequence[float], Sequence[float], Sequence[float]]
@@ -226,8 +230,8 @@ class ShipModel:
         c33, c35, c44, c55 = c.c33, c.c35, c.c44, c.c55
         d33, d44, d55 = c.d33, c.d44, c.d55
         y_v, y_r, n_v, n_r = c.y_v, c.y_r, c.n_v, c.n_r
-        cf = c.cross_flow
-        cf_points = tuple(zip(c.cross_flow_x, c.cross_flow_w))
+        cf, length = c.cross_flow, c.length
+        cross_flow = cross_flow_integrals
         z_hull = c.z_hull
         k_res = c.resistance
         one_w = 1.0 - c.wake_fraction
@@ -286,11 +290,10 @@ class ShipModel:
             speed = sqrt(u * u + v * v)
             yh = speed * (y_v * v + y_r * r)
             nh = speed * (n_v * v + n_r * r)
-            for xi, wi in cf_points:
-                vl = v + xi * r
-                f = cf * wi * abs(vl) * vl
-                yh -= f
-                nh -= f * xi
+            if cf:
+                iy, i_n = cross_flow(v, r, length)
+                yh -= cf * iy
+                nh -= cf * i_n
             kh = -z_hull * yh
             xres = -k_res * u * abs(u)
             # rudder: normal force 0.5 rho A_R f_a U_R^2 sin(d - beta_R)

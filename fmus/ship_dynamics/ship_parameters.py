@@ -22,9 +22,8 @@ def _positive(name: str, start: float, unit: str, description: str, **kw) -> Var
 
 
 def _auto(name: str, unit: str, description: str, **kw) -> Variable:
-    return parameter(
-        name, NAN, unit, description + " (NaN: derived, see description)", auto=True, **kw
-    )
+    """A parameter whose NaN start means: derive from the particulars (description says how)."""
+    return parameter(name, NAN, unit, description, auto=True, **kw)
 
 
 def _ratio(name: str, description: str) -> Variable:

@@ -13,6 +13,8 @@ import math
 import numpy as np
 import pytest
 
+from fmus.common.variables import ParameterError
+
 LOADS = ((-3.0e5, 2.0e4, -2.0e6), (80.0, 4.0, 11.0), (1.0e4, 0.0, 0.0), (0.0, 0.0, 5.0e5))
 
 
@@ -75,3 +77,8 @@ def test_overrides_reach_the_matrices(make_ship):
     rho_g = 1026.0 * 9.80665
     assert ship.restoring_matrix[2, 2] == pytest.approx(rho_g * 0.88 * 174.0 * 32.2, rel=1e-12)
     assert ship.restoring_matrix[3, 3] == pytest.approx(5.05e7 * 9.80665 * 2.5, rel=1e-12)
+
+
+def test_indefinite_override_is_rejected_naming_the_parameter(make_ship):
+    with pytest.raises(ParameterError, match="clarke_y_rdot"):
+        make_ship(clarke_y_rdot=-0.5, clarke_n_vdot=-0.5)

@@ -249,6 +249,7 @@ class Master:
     default wiring of ``orchestrator.connections``; ``add``/``remove``: connections (strings
     ``"A.x -> B.y"``) applied to it. ``order``: explicit execution order (all instances), or
     ``start``: the instance the topological order starts from (default: the first).
+    ``default_wiring=False`` starts from no connections at all (only ``add``).
 
     The instances are created here and reused by every ``run`` (reset in between); call
     ``close`` (or use ``with``) to free them.
@@ -263,6 +264,7 @@ class Master:
         remove: Iterable[Connection | str] = (),
         order: Iterable[str] | None = None,
         start: str | None = None,
+        default_wiring: bool = True,
     ) -> None:
         if not fmus:
             raise CouplingError("a co-simulation needs at least one FMU")
@@ -279,7 +281,7 @@ class Master:
         self.files = {name: load_fmu_file(path) for name, path in fmus.items()}
         ports = {name: f.ports(name) for name, f in self.files.items()}
         if connections is None:
-            graph = ConnectionGraph.default(ports)
+            graph = ConnectionGraph.default(ports) if default_wiring else ConnectionGraph(ports)
         else:
             graph = connections
             if set(graph.instances) != set(ports):

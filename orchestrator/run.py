@@ -54,6 +54,7 @@ def master_for(scenario: Scenario, fmu_paths: Mapping[str, Path]) -> Master:
         tuple(scenario.remove_connections),
         tuple(scenario.master.order or ()),
         scenario.master.start,
+        scenario.default_wiring,
     )
     master = _MASTERS.get(key)
     if master is not None:
@@ -66,6 +67,7 @@ def master_for(scenario: Scenario, fmu_paths: Mapping[str, Path]) -> Master:
         remove=scenario.remove_connections,
         order=scenario.master.order,
         start=start,
+        default_wiring=scenario.default_wiring,
     )
     _MASTERS[key] = master
     while len(_MASTERS) > _MAX_MASTERS:

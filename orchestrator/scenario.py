@@ -125,6 +125,8 @@ class FmuSpec:
     complete: dict[str, Any] = field(default_factory=dict)  #: every parameter, checked
     start_values: dict[str, Any] = field(default_factory=dict)  #: input start values
     tables: dict[str, tuple[list[float], list[float]]] = field(default_factory=dict)
+    #: name -> Variable of every parameter, input and output (specs or modelDescription)
+    variables: dict[str, Variable] = field(default_factory=dict, repr=False)
 
 
 @dataclass
@@ -139,6 +141,7 @@ class Scenario:
     remove_connections: list[str]
     controls: dict[str, Any]
     data: dict[str, Any]  #: the raw TOML data (for ``with_values``)
+    default_wiring: bool = True  #: [connections] default: start from the port-derived wiring
 
     def role(self, role: str) -> FmuSpec | None:
         for spec in self.fmus:
@@ -497,7 +500,14 @@ def _parse_fmu_section(
         raise ctx.error(f"{section}.name", name, "an identifier (letters, digits, underscore)")
     params = {n: v for n, v in variables.items() if v.causality == "parameter"}
     inputs = {n: v for n, v in variables.items() if v.causality == "input"}
-    spec = FmuSpec(name=name, model=model, role=role, section=section, fmu_path=fmu_path)
+    spec = FmuSpec(
+        name=name,
+        model=model,
+        role=role,
+        section=section,
+        fmu_path=fmu_path,
+        variables=dict(variables),
+    )
     for key, value in table.items():
         if key in RESERVED:
             continue
@@ -696,13 +706,17 @@ def parse_scenario(data: Mapping[str, Any], path: Path | str | None = None) -> S
         ctx, data.get("controls", {}), next((s for s in specs if s.role == "ship"), None)
     )
     conns = data.get("connections", {})
-    _check_keys(ctx, conns, "connections", {"add": None, "remove": None})
+    _check_keys(ctx, conns, "connections", {"add": None, "remove": None, "default": None})
     add, remove = conns.get("add", []), conns.get("remove", [])
+    default_wiring = conns.get("default", True)
+    if not isinstance(default_wiring, bool):
+        raise ctx.error("connections.default", default_wiring, "true or false")
     for key, value in (("add", add), ("remove", remove)):
         if not isinstance(value, list) or not all(isinstance(x, str) for x in value):
             raise ctx.error(f"connections.{key}", value, 'a list of "A.output -> B.input" strings')
         for text in value:
             _check_connection_text(ctx, f"connections.{key}", text, names)
+    _check_graph(ctx, specs, add, remove, default_wiring)
     if master.order is not None and sorted(master.order) != sorted(names):
         raise ctx.error(
             "master.order", master.order, "every instance exactly once: " + ", ".join(names)
@@ -710,7 +724,34 @@ def parse_scenario(data: Mapping[str, Any], path: Path | str | None = None) -> S
     if master.start is not None and master.start not in names:
         raise ctx.error("master.start", master.start, "one of " + ", ".join(names))
     _sanity(ctx, specs)
-    return Scenario(path, title, master, specs, list(add), list(remove), controls, data)
+    return Scenario(
+        path, title, master, specs, list(add), list(remove), controls, data, default_wiring
+    )
+
+
+def _check_graph(
+    ctx: _Context, specs: list[FmuSpec], add: list[str], remove: list[str], default: bool
+) -> None:
+    """Build the connection graph from the ports now, so wiring errors stop the run early."""
+    from orchestrator.connections import ConnectionGraph, CouplingError, Port
+
+    ports = {
+        s.name: [
+            Port(s.name, v.name, v.causality, v.type, v.unit if v.type == "Real" else "")
+            for v in s.variables.values()
+            if v.causality in ("input", "output")
+        ]
+        for s in specs
+    }
+    graph = ConnectionGraph.default(ports) if default else ConnectionGraph(ports)
+    try:
+        for c in remove:
+            graph.remove(c)
+        for c in add:
+            graph.add(c)
+        graph.validate()
+    except CouplingError as error:
+        raise ScenarioError(f"{ctx.where}: [connections]: {error}") from None
 
 
 def _check_connection_text(ctx: _Context, key: str, text: str, names: list[str]) -> None:

@@ -135,6 +135,24 @@ def test_base_scenario_is_valid(tmp_path: Path) -> None:
             '[connections]\nadd = ["Rock9.penetration -> ShipDynamics.down"]\n[structure]',
             ["connections.add", "Rock9", "ShipDynamics, Seabed"],
         ),
+        # wiring checked from the ports before anything runs
+        (
+            "[structure]",
+            '[connections]\nadd = ["Seabed.clearance -> ShipDynamics.contact_force_x"]\n[structure]',
+            ["[connections]", "unit mismatch", "Seabed.clearance"],
+        ),
+        (
+            "[structure]",
+            '[connections]\nadd = ["Seabed.penetration -> ShipDynamics.contact_point_z"]\n'
+            "[structure]",
+            ["fed by two outputs", "Seabed.contact_point_z", "Seabed.penetration"],
+        ),
+        (
+            "[structure]",
+            '[connections]\nremove = ["Seabed.north -> ShipDynamics.north"]\n[structure]',
+            ["cannot remove connection", "does not exist"],
+        ),
+        ("[structure]", "[connections]\ndefault = 1\n[structure]", ["connections.default = 1"]),
     ],
 )
 def test_one_clear_error(tmp_path: Path, old: str, new: str, fragments: list[str]) -> None:
@@ -198,3 +216,13 @@ def test_girder_list_becomes_the_fmu_string(tmp_path: Path) -> None:
 def test_parse_without_a_file() -> None:
     with pytest.raises(ScenarioError, match="<scenario>: master.end_time = -1"):
         parse_scenario({"ship": {}, "master": {"end_time": -1}})
+
+
+def test_without_default_wiring_only_the_given_connections_exist(tmp_path: Path) -> None:
+    text = BASE.replace(
+        "[structure]",
+        '[connections]\ndefault = false\nadd = ["ShipDynamics.north -> Seabed.north"]\n[structure]',
+    )
+    s = load_scenario(write(tmp_path, text))
+    assert s.default_wiring is False
+    assert s.add_connections == ["ShipDynamics.north -> Seabed.north"]

@@ -18,7 +18,7 @@ Mechanisms summed into the plastic resistance per unit advance F_P (section 3):
 
 One contact-pressure picture (section 4) turns F_P into the force vector: the flaps bear on two
 patches of the rock flank whose normals make the plan angle theta with the motion and the
-elevation gamma (tan gamma = r(delta)/delta) with the horizontal; friction mu p acts against the
+elevation gamma of the rock's surface normal with the horizontal; friction mu p acts against the
 slip on each patch. The upper-bound identity F_H U = F_P U + int p mu U_rel dS holds exactly.
 """
 
@@ -159,6 +159,13 @@ class BottomStructureModel:
                 f">= yield_stress = {p['yield_stress']:g} Pa",
                 "Pa",
             )
+        if p["split_angle_model"] == "minimum_resistance" and p["friction_coefficient"] < 0.05:
+            raise ParameterError(
+                "friction_coefficient",
+                p["friction_coefficient"],
+                ">= 0.05 with split_angle_model = 'minimum_resistance' (the split angle is set "
+                "by the balance of flap work and friction; use 'constant' for frictionless runs)",
+            )
         self.parameters = p
         self.girders = parse_girder_positions(p["girder_positions"], p["hull_breadth"])
         half_b = 0.5 * p["hull_breadth"]
@@ -174,6 +181,7 @@ class BottomStructureModel:
         self._z_cap = self.R * (1.0 - math.sin(phi))
         self._r_cap = self.R * math.cos(phi)
         self._tan_phi = math.tan(phi)
+        self._cos_phi = math.cos(phi)
         self.eps_f = p["fracture_strain"]
         self._tent_factor = math.sqrt((1.0 + self.eps_f) ** 2 - 1.0)
         self._local_rupture = 4.0 * self.R * self.eps_f
@@ -307,7 +315,8 @@ class BottomStructureModel:
         tear = 0.0
         other = 0.0
         # outer plating (theory 3.1, 3.5)
-        if d >= min(a * self._tent_factor, self._local_rupture):
+        torn = d >= min(a * self._tent_factor, self._local_rupture)
+        if torn:
             tear += self._tear_o * math.sqrt(width)
         else:
             other += membrane_dent_force(self._n0_o, a, d)
@@ -337,7 +346,13 @@ class BottomStructureModel:
                 tear += self._tear_i * math.sqrt(2.0 * self.radius(w))
             else:
                 other += membrane_dent_force(self._n0_i, a, w)
-        cos_g = d / math.sqrt(d * d + r_o * r_o) if d > 0.0 else 1.0
+        # elevation gamma of the rock's surface normal where the skin bears on it (theory 4):
+        # a dented skin wraps the rock at the outer-bottom plane (cap: cos(gamma) = r/R); torn
+        # flaps are pushed aside by the conical flank (cos(gamma) = cos(phi))
+        if torn or d >= self._z_cap:
+            cos_g = self._cos_phi
+        else:
+            cos_g = r_o / self.R
         return tear, other, cos_g, r_o
 
     def horizontal_resistance(
@@ -348,6 +363,12 @@ class BottomStructureModel:
         return (tear * math.sqrt(math.tan(split_angle)) + other) * friction_factor(
             split_angle, cos_g, self.mu
         )
+
+    def optimal_split_angle(self, penetration: float, x: float, y: float) -> float:
+        """Split angle [rad] the model uses at this penetration and contact point (committed
+        state; no change): the minimiser of ``horizontal_resistance`` over the angle."""
+        tear, other, cos_g, _ = self.resistance_terms(penetration, x, y)
+        return self._optimal_split_angle(tear, other, cos_g)
 
     def _optimal_split_angle(self, tear: float, other: float, cos_g: float) -> float:
         if self.constant_split is not None:

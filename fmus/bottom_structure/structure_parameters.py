@@ -125,7 +125,8 @@ PARAMETERS: tuple[Variable, ...] = (
         "friction_coefficient",
         0.3,
         "1",
-        "Coulomb friction coefficient rock/steel",
+        "Coulomb friction coefficient rock/steel (>= 0.05 with split_angle_model "
+        "'minimum_resistance': without friction the split angle has no interior optimum)",
         minimum=0.0,
         maximum=1.0,
     ),

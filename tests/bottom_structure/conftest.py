@@ -1,0 +1,64 @@
+"""Helpers for the BottomStructure / TabulatedStructure tests: scripted slides of a model."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+import pytest
+
+from fmus.bottom_structure.bottom_structure_model import BottomStructureModel
+
+
+def run_slide(
+    model,
+    penetration: Callable[[float], float],
+    *,
+    x0: float = 0.0,
+    y0: float = 0.0,
+    velocity: tuple[float, float, float] = (2.0, 0.0, 0.0),
+    dt: float = 0.01,
+    steps: int = 100,
+) -> dict[str, np.ndarray]:
+    """Slide the hull over the rock: the contact point moves by -v_h dt in the body frame.
+
+    Returns per-step arrays of the force used in each step (evaluated by ``force`` before the
+    ``update`` that commits it), the penetration, the contact point and the outputs after it.
+    """
+    v = np.array(velocity, dtype=float)
+    forces, pens, points, outs = [], [], [], []
+    for k in range(steps):
+        t = k * dt
+        point = np.array([x0 - v[0] * t, y0 - v[1] * t, 0.0])
+        d = penetration(t)
+        f = model.force(d, point, v)
+        model.update(d, point, v, dt)
+        forces.append(f)
+        pens.append(d)
+        points.append(point)
+        outs.append(model.outputs())
+    return {
+        "force": np.array(forces),
+        "penetration": np.array(pens),
+        "point": np.array(points),
+        "outputs": outs,
+        "velocity": v,
+    }
+
+
+@pytest.fixture
+def plating_only() -> Callable[..., BottomStructureModel]:
+    """A model of the reference plating without girders and floors (pure skin mechanics)."""
+
+    def make(**overrides) -> BottomStructureModel:
+        params = {"girder_positions": "", "floor_thickness": 0.0}
+        params.update(overrides)
+        return BottomStructureModel(params)
+
+    return make
+
+
+@pytest.fixture
+def slide() -> Callable[..., dict[str, np.ndarray]]:
+    """``slide(model, penetration_of_t, **kw)``: see ``run_slide``."""
+    return run_slide

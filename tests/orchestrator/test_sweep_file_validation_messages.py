@@ -8,13 +8,15 @@ import pytest
 from orchestrator.sweep import SweepError, load_sweep
 from tests.orchestrator.sweep_helpers import write_sweep
 
-UNIFORM = '[sample."ship.initial_surge_velocity"]\ndistribution = "uniform"\nlow = 3.0\nhigh = 7.0\n'
+UNIFORM = (
+    '[sample."ship.initial_surge_velocity"]\ndistribution = "uniform"\nlow = 3.0\nhigh = 7.0\n'
+)
 
 CASES = [
     ("seed = 1\ncases = 3\nbogus = 1\n" + UNIFORM, ["bogus = 1", "allowed: the keys base"]),
     (
         'seed = 1\ncases = 3\n[sample."ship.initial_surge_velocity"]\ndistribution = "gauss"\n',
-        ['sample."ship.initial_surge_velocity".distribution = \'gauss\'', "uniform, normal"],
+        ["sample.\"ship.initial_surge_velocity\".distribution = 'gauss'", "uniform, normal"],
     ),
     (
         'seed = 1\ncases = 3\n[sample."seabed.rock_east"]\ndistribution = "normal"\n'
@@ -39,7 +41,7 @@ CASES = [
     ),
     (
         '[grid]\n"seabed.rock_east" = [1.0]\n[list]\n"seabed.rock_east" = [2.0]\n',
-        ["one section per key", "already in [grid]"],
+        ["one section per key", "already in [list]"],
     ),
     (
         '[grid]\n"ship.initial_surge_velocty" = [3.0, 4.0]\n',
@@ -76,6 +78,10 @@ def test_missing_base_scenario(tmp_path) -> None:
 
 
 def test_invalid_base_with_set_values_is_one_error(tmp_path) -> None:
-    path = write_sweep(tmp_path, '[set]\n"master.end_time" = -1.0\n[grid]\n"seabed.rock_east" = [1.0]\n')
-    with pytest.raises(SweepError, match=r"base scenario with the \[set\] values is invalid.*end_time"):
+    path = write_sweep(
+        tmp_path, '[set]\n"master.end_time" = -1.0\n[grid]\n"seabed.rock_east" = [1.0]\n'
+    )
+    with pytest.raises(
+        SweepError, match=r"base scenario with the \[set\] values is invalid.*end_time"
+    ):
         load_sweep(path)

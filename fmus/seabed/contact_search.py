@@ -63,7 +63,7 @@ class _Panels:
         py = dz * e2x - dx * e2z
         pz = dx * e2y - dy * e2x
         det = e1x * px + e1y * py + e1z * pz
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(all="ignore"):  # parallel panels: det = 0 -> inf/nan, masked below
             inv = 1.0 / det
             tx = ox - self.v0x
             ty = oy - self.v0y
@@ -196,8 +196,10 @@ class ContactGrid:
     ) -> tuple[float, int]:
         """Nearest panel hit of the ray o + t d (t >= 0) by marching the blocks it crosses."""
         lo, hi, h = self._lo, self._hi, self.block_size
-        o = (ox, oy, oz)
-        d = (dx, dy, dz)
+        o = (float(ox), float(oy), float(oz))
+        # a direction component below 1e-12 (unit ray) is treated as parallel to that slab:
+        # the drift over the grid (< 1e-9 m per km) stays inside the panels' padding
+        d = tuple(0.0 if abs(c) < 1e-12 else float(c) for c in (dx, dy, dz))
         t0, t1 = 0.0, math.inf
         for a in range(3):
             if d[a] == 0.0:

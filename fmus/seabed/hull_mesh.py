@@ -37,6 +37,10 @@ TRANSOM_HALF_BREADTH_FRACTION = 0.6
 #: fining exponent of the waterlines: 1 = straight (plane sides, V-bow), 2 = parabolic
 V_BOW_EXPONENT = 1.0
 CURVED_EXPONENT = 2.0
+#: largest parallel middle body as a fraction of Lpp (entrance and run >= 5 % Lpp each)
+MAX_PARALLEL = 0.9
+#: smallest factor on the waterline exponents for fine hulls (0.3: clearly hollow entrance)
+MIN_FULLNESS = 0.3
 
 
 class MeshFileError(ValueError):
@@ -201,29 +205,20 @@ class _HullForm:
 
 
 def _directions(form: _HullForm, k: int) -> tuple[np.ndarray, np.ndarray]:
-    """``k`` directions from the section centre, spread evenly by arc length over the
-    midship bounding rectangle, starting at the keel on the centreline (mirror-symmetric)."""
-    hb, top, bot = 0.5 * form.B, form.z_deck - form.zc, form.T - form.zc
-    h = bot - top
-    perimeter = 4.0 * hb + 2.0 * h
-    s = (np.arange(k) / k) * perimeter
-    # walk: keel centre -> starboard bottom corner -> up the side -> deck -> port -> back
-    legs = [
-        (hb, (0.0, bot), (1.0, 0.0)),
-        (h, (hb, bot), (0.0, -1.0)),
-        (2.0 * hb, (hb, top), (-1.0, 0.0)),
-        (h, (-hb, top), (0.0, 1.0)),
-        (hb, (-hb, bot), (1.0, 0.0)),
-    ]
-    py, pz = np.empty(k), np.empty(k)
-    start = 0.0
-    remaining = np.ones(k, dtype=bool)
-    for length, (y0, z0), (ey, ez) in legs:
-        sel = remaining & (s < start + length + 1e-12)
-        u = s[sel] - start
-        py[sel], pz[sel] = y0 + ey * u, z0 + ez * u
-        remaining &= ~sel
-        start += length
+    """``k`` directions from the section centre through points spread evenly by arc length
+    over the midship section (flat bottom, bilge arcs, sides, deck), starting at the keel on
+    the centreline (mirror-symmetric), so the bilge is resolved at the panel size."""
+    hb, r = 0.5 * form.B, form.r0
+    top, bot = form.z_deck - form.zc, form.T - form.zc
+    arc = np.linspace(0.0, 0.5 * math.pi, 65)
+    # starboard half from the keel centre to the deck centre, then mirrored
+    y = np.concatenate([[0.0], hb - r + r * np.sin(arc), [hb, 0.0]])
+    z = np.concatenate([[bot], bot - r + r * np.cos(arc), [top, top]])
+    y = np.concatenate([y, -y[-2::-1]])
+    z = np.concatenate([z, z[-2::-1]])
+    s = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(y), np.diff(z)))])
+    samples = np.arange(k) / k * s[-1]
+    py, pz = np.interp(samples, s, y), np.interp(samples, s, z)
     norm = np.hypot(py, pz)
     return py / norm, pz / norm
 
@@ -370,22 +365,32 @@ def generate_hull(
     )
     target = block_coefficient * length_pp * breadth * draught
 
-    def volume_error(p: float) -> float:
-        form.parallel = p
-        return _underwater_volume(form) - target
-
-    lo_err, hi_err = volume_error(0.0), volume_error(1.0)
-    if not (lo_err <= 0.0 <= hi_err):
-        cb_lo = (lo_err + target) / (length_pp * breadth * draught)
-        cb_hi = (hi_err + target) / (length_pp * breadth * draught)
-        raise ValueError(
-            f"generate_hull: block_coefficient = {block_coefficient!r} cannot be met by this "
-            f"hull form ({bow_shape}, {stern_shape}, bilge radius {bilge_radius:g} m): "
-            f"allowed [{cb_lo:.3f}, {cb_hi:.3f}]"
-        )
     from scipy.optimize import brentq
 
-    form.parallel = brentq(volume_error, 0.0, 1.0, xtol=1e-6)
+    base_fore, base_aft = form.n_fore, form.n_aft
+
+    def volume_error(p: float, fullness: float = 1.0) -> float:
+        form.parallel = p
+        form.n_fore, form.n_aft = base_fore * fullness, base_aft * fullness
+        return _underwater_volume(form) - target
+
+    # first the parallel middle body; for a fine hull without one (Cb below the p = 0 value)
+    # the waterline exponents are lowered toward hollow waterlines (down to 0.3 x)
+    lo_err, hi_err = volume_error(0.0), volume_error(MAX_PARALLEL)
+    if lo_err <= 0.0 <= hi_err:
+        form.parallel = brentq(volume_error, 0.0, MAX_PARALLEL, xtol=1e-6)
+        volume_error(form.parallel)
+    else:
+        finest = volume_error(0.0, MIN_FULLNESS)
+        if not (finest <= 0.0 <= hi_err):
+            unit = length_pp * breadth * draught
+            raise ValueError(
+                f"generate_hull: block_coefficient = {block_coefficient!r} cannot be met by this "
+                f"hull form ({bow_shape}, {stern_shape}, bilge radius {bilge_radius:g} m): "
+                f"allowed [{(finest + target) / unit:.3f}, {(hi_err + target) / unit:.3f}]"
+            )
+        fullness = brentq(lambda s: volume_error(0.0, s), MIN_FULLNESS, 1.0, xtol=1e-6)
+        volume_error(0.0, fullness)
 
     k = max(4 * int(math.ceil((2.0 * breadth + 2.0 * depth) / resolution / 4.0)), 16)
     dy, dz = _directions(form, k)

@@ -113,10 +113,13 @@ def build_hull(parameters: Mapping[str, Any]) -> tuple[HullMesh, ContactGrid]:
 class SeabedModel:
     """Rock or soft sea bed acting on a hull panel mesh; see the module docstring."""
 
-    def __init__(self, parameters: Mapping[str, Any]) -> None:
+    def __init__(self, parameters: Mapping[str, Any], mesh: HullMesh | None = None) -> None:
         p = check_parameters(VARIABLES, parameters, allow_unknown=False)
         self.parameters = p
-        self.mesh, self.grid = build_hull(p)
+        if mesh is None:
+            self.mesh, self.grid = build_hull(p)
+        else:  # a hull given directly (direct mode, tests): the hull parameters are unused
+            self.mesh, self.grid = mesh, ContactGrid(mesh, float(p["contact_block_size"]))
         self.seabed_type = p["seabed_type"]
         self.rock = Rock(
             p["rock_north"],
@@ -141,6 +144,11 @@ class SeabedModel:
         self._power = 0.0
         self._nu_prev: list[float] | None = None
         self._nu_dot = np.zeros(6)
+
+    @classmethod
+    def from_mesh(cls, mesh: HullMesh, **parameters: Any) -> SeabedModel:
+        """A model on the given hull mesh; ``parameters`` as the FMU's (defaults otherwise)."""
+        return cls(parameters, mesh=mesh)
 
     # --- evaluation (no state change) --------------------------------------------------
     def evaluate(

@@ -10,11 +10,15 @@ Derivations, assumptions and the source of every constant: docs/theory_soft_soil
 
 Per buried panel i (centroid r_i, unit outward normal n_i, area A_i, body frame):
 
-- normal velocity and acceleration of the hull surface into the soil:
-  v_n = (v + w x r_i) . n_i,  a_n = (dv/dt + dw/dt x r_i + w x (v + w x r_i)) . n_i;
+- velocity and acceleration of the panel, v_i = v + w x r_i, a_i = dv/dt + dw/dt x r_i +
+  w x v_i; their components into the soil normal to the bed (e = -n_bed), U_b' = v_i . e,
+  U_b'' = a_i . e, and the panel's normal velocity v_n = v_i . n_i;
 - pore pressure (Pedersen eqs. 6, 9, 10 with the local length B_s/2 of the strip's contact
-  width B_s; exact for his circular section):
-  p_w = max(0, B_s/2 * (rho_w (1+e)/e * a_n + rho_w g (1/k + b max(v_n, 0)) * v_n));
+  width B_s; both forms are exact for his circular section), by default ("hull_normal") from
+  the panel's own normal motion (a_n = a_i . n_i),
+  p_w = max(0, B_s/2 (rho_w (1+e)/e a_n + rho_w g (1/k + b max(v_n, 0)) v_n)),
+  or ("bed_normal") from the penetration normal to the bed only, cos(alpha) = n_i . e > 0,
+  p_w = max(0, B_s/2 cos(alpha) (rho_w (1+e)/e U_b'' + rho_w g (1/k + b U_b' cos(alpha)) U_b'));
 - drained rupture: bottom panels (outward normal within 45 deg of the into-soil direction)
   q = q_max * clip((U_b - U_p)/(delta B_max), 0, 1), q_max = 1/2 gamma' N_gamma B_bot s_gamma
   g_gamma (Pedersen eq. 14 per unit area), U_b the panel's depth below the bed normal to it
@@ -156,6 +160,15 @@ SOIL_PARAMETERS: tuple[Variable, ...] = (
         "(and over which side pressure is released when a panel moves away from the soil)",
         minimum=1.0e-6,
         maximum=1.0,
+    ),
+    parameter(
+        "soil_pore_pressure_drive",
+        "hull_normal",
+        "1",
+        "Soft sea bed: motion that drives the pore-water flow: 'hull_normal' = the normal velocity "
+        "of each buried hull panel (ploughing included), 'bed_normal' = only the penetration "
+        "rate normal to the sea-bed surface (sliding along the bed drives no flow)",
+        choices=("hull_normal", "bed_normal"),
     ),
     parameter(
         "soil_strip_length",
@@ -305,6 +318,8 @@ class SoftSeabed:
         self.mu = float(p["steel_soil_friction"])
         self.mobilisation = float(p["soil_mobilisation_fraction"])
         self.v_reg = float(p["soil_regularisation_velocity"])
+        self.pore_drive_bed_normal = p["soil_pore_pressure_drive"] == "bed_normal"
+        self.rho_g = self.rho_w * GRAVITY
 
         # --- per-panel data, reordered by body-x strip (so strips are contiguous) ----------
         vertices = np.asarray(mesh.vertices, dtype=float)
@@ -332,6 +347,8 @@ class SoftSeabed:
         self.y_hi = corner[:, :, 1].max(axis=1)[order]
         # cull blocks: runs of CULL_BLOCK consecutive panels with their body-frame bounding box
         corner_sorted = corner[order]
+        #: corner offsets from the centroid, (m, 3, 3): the vertical extent of each panel
+        self.offsets = np.ascontiguousarray(corner_sorted - self.centroids[:, None, :])
         self.block_of = np.arange(self.n_panels) // CULL_BLOCK
         n_b = int(self.block_of[-1]) + 1
         starts = np.arange(n_b) * CULL_BLOCK
@@ -360,20 +377,29 @@ class SoftSeabed:
             return None
         cand = np.flatnonzero(near[self.block_of]) if not near.all() else None
         if cand is None:
-            cx, cy, cz = self.cx, self.cy, self.cz
+            cx, cy, cz, offsets = self.cx, self.cy, self.cz, self.offsets
         else:
-            cx, cy, cz = self.cx[cand], self.cy[cand], self.cz[cand]
+            cx, cy, cz, offsets = self.cx[cand], self.cy[cand], self.cz[cand], self.offsets[cand]
         en = r[0, 0] * cx + r[0, 1] * cy + r[0, 2] * cz + position[0]
         ee = r[1, 0] * cx + r[1, 1] * cy + r[1, 2] * cz + position[1]
         ed = r[2, 0] * cx + r[2, 1] * cy + r[2, 2] * cz + position[2]
         s = (en - bed.toe_north) * bed.cos_az + (ee - bed.toe_east) * bed.sin_az
         h_vert = ed - bed.depth_of_distance(s)
-        sel = np.flatnonzero(h_vert > 0.0)
+        # vertical extent of each panel about its centroid (earth z of the corner offsets)
+        dz = offsets @ r[2]
+        h_low = h_vert + dz.max(axis=1)  # depth of the deepest corner below the bed
+        sel = np.flatnonzero(h_low > 0.0)
         if sel.size == 0:
             return None
         idx = sel if cand is None else cand[sel]
         s = s[sel]
         h_vert = h_vert[sel]
+        h_low = h_low[sel]
+        h_high = h_vert + dz[sel].min(axis=1)  # depth of the highest corner
+        # buried fraction of the panel, linear in the bed level between its corners (exact at
+        # 0 and 1): the reaction grows continuously as a panel enters the soil
+        span = h_low - h_high
+        buried = np.where(h_high >= 0.0, 1.0, h_low / np.maximum(span, 1e-300))
         seg = (s > 0.0).astype(np.intp)
         seg += s > bed.s_break
         bed_normal_body = (self._bed_table @ r)[seg]  # rows R^T n_bed, outward (into water)
@@ -391,12 +417,16 @@ class SoftSeabed:
         tan_beta = np.sqrt(np.maximum(1.0 - cos_incl * cos_incl, 0.0)) / cos_incl
         return {
             "idx": idx,
-            "h_vert": h_vert,
+            "h_vert": np.maximum(h_vert, 0.0),
+            "h_low": h_low,
+            "buried": buried,
             "depth_normal": h_vert * cos_incl,
             "normals": n,
             "width": width,
             "width_bottom": width_bottom,
             "bottom": bottom,
+            "into_soil": into_soil,
+            "bed_normal_body": bed_normal_body,
             "b_max": float(width.max()),
             "l_max": float(self.x_hi[idx].max() - self.x_lo[idx].min()),
             "tan_beta": tan_beta,
@@ -427,7 +457,7 @@ class SoftSeabed:
         n = geo["normals"]
         nx, ny, nz = n[:, 0], n[:, 1], n[:, 2]
         rx, ry, rz = self.cx[idx], self.cy[idx], self.cz[idx]
-        area = self.areas[idx]
+        area = self.areas[idx] * geo["buried"]
         u, v, w, p, q, rr = (float(x) for x in nu)
         ud, vd, wd, pd, qd, rd = (float(x) for x in nu_dot)
         # velocity of the hull material point (body frame): v + omega x r
@@ -439,12 +469,27 @@ class SoftSeabed:
         ay = vd + rd * rx - pd * rz + rr * vx - p * vz
         az = wd + pd * ry - qd * rx + p * vy - q * vx
         v_n = vx * nx + vy * ny + vz * nz
-        a_n = ax * nx + ay * ny + az * nz
 
-        # pore water (Pedersen eqs. 6, 9, 10): compressive only
-        inflow = np.maximum(v_n, 0.0)
-        drag = (self.rho_w * GRAVITY) * (1.0 / self.permeability + self.nonlinear_factor * inflow)
-        p_pore = np.maximum(0.5 * geo["width"] * (self.pore_inertia * a_n + drag * v_n), 0.0)
+        # pore water (Pedersen eqs. 6, 9, 10); compressive only
+        if self.pore_drive_bed_normal:
+            # driven by the penetration normal to the bed only: U_b' = v . e, U_b'' = a . e,
+            # e = -n_bed (into the soil); on the circle p = kappa (B/2) cos(alpha), n . e
+            nb = geo["bed_normal_body"]
+            cos_a = geo["into_soil"]
+            ub_dot = -(vx * nb[:, 0] + vy * nb[:, 1] + vz * nb[:, 2])
+            ub_ddot = -(ax * nb[:, 0] + ay * nb[:, 1] + az * nb[:, 2])
+            inflow = np.maximum(ub_dot * cos_a, 0.0)  # local filter velocity into the skeleton
+            drag = self.rho_g * (1.0 / self.permeability + self.nonlinear_factor * inflow)
+            kappa = (self.pore_inertia * ub_ddot + drag * ub_dot) * cos_a
+            kappa[cos_a <= 0.0] = 0.0
+        else:
+            # driven by the whole normal motion of the hull surface (no flow through the hull):
+            # p = (B/2) (rho_w (1+e)/e a_n + rho_w g/k_e v_n), equal to the above on the circle
+            a_n = ax * nx + ay * ny + az * nz
+            inflow = np.maximum(v_n, 0.0)
+            drag = self.rho_g * (1.0 / self.permeability + self.nonlinear_factor * inflow)
+            kappa = self.pore_inertia * a_n + drag * v_n
+        p_pore = np.maximum((0.5 * geo["width"]) * kappa, 0.0)
 
         # drained rupture: bearing under bottom panels, passive pressure on the others
         bottom = geo["bottom"]
@@ -489,8 +534,9 @@ class SoftSeabed:
         ``rotation``: body->earth (``fmus.common.frames.rotation_body_to_earth``);
         ``position_earth``: body origin, NED [m]; ``nu``: (u, v, w, p, q, r) body [m/s, rad/s];
         ``nu_dot``: its time derivative. Returns ``(force_body [N], moment_body [N m] about
-        the body origin, penetration [m] (largest vertical depth of a panel centroid below the
-        sea-bed surface), contact_point_body [m] (area centroid of the buried panels),
+        the body origin, penetration [m] (largest vertical depth of a panel corner below the
+        sea-bed surface under its centroid), contact_point_body [m] (centroid of the buried
+        panel area),
         in_contact)``.
         """
         geo, out = self._reaction(rotation, position_earth, nu, nu_dot)
@@ -503,7 +549,7 @@ class SoftSeabed:
         moment = np.array((ry @ fz - rz @ fy, rz @ fx - rx @ fz, rx @ fy - ry @ fx))
         total_area = area.sum()
         point = np.array((area @ rx, area @ ry, area @ rz)) / total_area
-        return force, moment, float(geo["h_vert"].max()), point, True
+        return force, moment, float(geo["h_low"].max()), point, True
 
     def components(
         self,

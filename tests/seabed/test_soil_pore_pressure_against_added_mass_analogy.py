@@ -54,9 +54,10 @@ def closed_form(soil: SoftSeabed, velocity: float, acceleration: float) -> float
     return 0.5 * c_m * v_r * LENGTH * kappa
 
 
-@pytest.fixture(scope="module")
-def soil128() -> SoftSeabed:
-    return SoftSeabed(FLAT_BED, cylinder(128))
+@pytest.fixture(scope="module", params=["hull_normal", "bed_normal"])
+def soil128(request) -> SoftSeabed:
+    """Both pore-pressure drives reduce to Pedersen's eq. (9) on the circle."""
+    return SoftSeabed({**FLAT_BED, "soil_pore_pressure_drive": request.param}, cylinder(128))
 
 
 POLYGON_128 = math.sin(math.pi / 128) / (math.pi / 128)  # n-gon / circle for cos^2, n = 128
@@ -93,7 +94,8 @@ def test_panel_integration_converges_at_second_order():
 def test_no_pore_force_when_withdrawing(soil128):
     """Pressure is compressive only: a section pulled out of the soil gets no suction."""
     force = pore_force(soil128, -0.5, 0.0)
-    assert np.all(force == 0.0)
+    # (round-off: the panels above the axis touch the bed line with their corners)
+    assert np.abs(force).max() < 1e-12 * closed_form(soil128, 0.5, 0.0)
 
 
 def test_engelund_permeability_and_nonlinear_factor_formulas(soil128):

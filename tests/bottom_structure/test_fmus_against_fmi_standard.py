@@ -1,0 +1,216 @@
+"""Done-means 8 for both structural FMUs: fmpy validation with no message (plus the project's
+unit/description/state checks), identical ports (DESIGN.md section 2), exact FMU state
+save/restore (in memory and serialised), bad parameters rejected with a located message, and
+the FMU giving the very numbers of the FMI-free model it adapts."""
+
+from __future__ import annotations
+
+import json
+import math
+import shutil
+
+import numpy as np
+import pytest
+from fmpy import extract, read_model_description
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import (
+    FMU2Slave,
+    calloc,
+    fmi2CallbackAllocateMemoryTYPE,
+    fmi2CallbackFreeMemoryTYPE,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+    free,
+)
+
+from fmus.bottom_structure.bottom_structure_model import BottomStructureModel
+from fmus.bottom_structure.structure_parameters import INPUT_NAMES, OUTPUT_NAMES
+from fmus.bottom_structure.structure_parameters import VARIABLES as BS_VARIABLES
+from fmus.tabulated_structure.tabulated_model import TabulatedStructureModel
+from fmus.tabulated_structure.tabulated_parameters import VARIABLES as TS_VARIABLES
+from orchestrator.validation import fmu_problems
+
+MODELS = {"bottom_structure": BottomStructureModel, "tabulated_structure": TabulatedStructureModel}
+NAMES = {"bottom_structure": "BottomStructure", "tabulated_structure": "TabulatedStructure"}
+
+MESSAGES: list[str] = []
+
+
+def _logger(env, instance, status, category, message):
+    MESSAGES.append(message.decode(errors="replace"))
+
+
+#: one callback structure for the module (fmpy's logger proxy keeps a global pointer)
+CALLBACKS = fmi2CallbackFunctions()
+CALLBACKS.logger = fmi2CallbackLoggerTYPE(_logger)
+CALLBACKS.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+CALLBACKS.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+#: instances that returned fmi2Fatal may not be freed (FMI 2.0); kept until the process ends
+_FATAL: list = []
+
+
+@pytest.fixture(scope="module")
+def unzipped(build_model_fmu, tmp_path_factory):
+    folders = {
+        m: extract(str(build_model_fmu(m)), unzipdir=str(tmp_path_factory.mktemp(m)))
+        for m in MODELS
+    }
+    yield folders
+    for folder in folders.values():
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+def instantiate(path, unzipdir, name, reals=None, strings=None):
+    md = read_model_description(str(path))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    fmu = FMU2Slave(
+        guid=md.guid,
+        unzipDirectory=unzipdir,
+        modelIdentifier=md.coSimulation.modelIdentifier,
+        instanceName=name,
+    )
+    fmu.instantiate(callbacks=CALLBACKS, loggingOn=True)
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    for key, value in (reals or {}).items():
+        fmu.setReal([vr[key]], [value])
+    for key, value in (strings or {}).items():
+        fmu.setString([vr[key]], [value])
+    return fmu, vr
+
+
+def inputs_at(t: float) -> list[float]:
+    return [
+        1.8 * math.sin(0.25 * t),
+        -3.0 * t,
+        5.0 + 0.2 * t,
+        11.0,
+        3.0,
+        -0.2,
+        0.05 * math.cos(0.25 * t),
+    ]
+
+
+@pytest.mark.parametrize("model", list(MODELS))
+def test_passes_validation_with_exact_ports(build_model_fmu, model):
+    path = build_model_fmu(model)
+    assert fmu_problems(path) == []
+    md = read_model_description(str(path))
+    assert md.modelName == NAMES[model]
+    ports = [
+        (v.name, v.causality, v.type, v.unit)
+        for v in md.modelVariables
+        if v.causality in ("input", "output")
+    ]
+    expected = [
+        (n, "input", "Real", "m" if "point" in n or n == "penetration" else "m/s")
+        for n in INPUT_NAMES
+    ]
+    assert ports[: len(INPUT_NAMES)] == expected
+    assert [p[0] for p in ports[len(INPUT_NAMES) :]] == list(OUTPUT_NAMES)
+    experiment = md.defaultExperiment
+    assert float(experiment.stopTime) == 40.0 and float(experiment.stepSize) == 0.05
+
+
+def test_both_fmus_declare_identical_ports():
+    def ports(variables):
+        return [
+            (v.name, v.causality, v.type, v.unit, v.description)
+            for v in variables
+            if v.causality != "parameter"
+        ]
+
+    assert ports(BS_VARIABLES) == ports(TS_VARIABLES)
+
+
+@pytest.mark.parametrize("model", list(MODELS))
+def test_fmu_outputs_equal_direct_model_and_state_restores_exactly(
+    build_model_fmu, unzipped, model
+):
+    path = build_model_fmu(model)
+    fmu, vr = instantiate(path, unzipped[model], f"{model}-state")
+    fmu.exitInitializationMode()
+    inp = [vr[n] for n in INPUT_NAMES]
+    out = [vr[n] for n in OUTPUT_NAMES[:-1]]  # Reals
+    flag = vr["inner_bottom_breached"]
+    direct = MODELS[model]({})
+    h = 0.05
+    history = []
+    saved = serial = None
+    for k in range(120):
+        t = k * h
+        u = inputs_at(t)
+        fmu.setReal(inp, u)
+        fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+        direct.update(u[0], np.array(u[1:4]), np.array(u[4:7]), h)
+        values = fmu.getReal(out)
+        assert values == pytest.approx(list(direct.outputs().values())[:-1], rel=1e-13, abs=1e-9)
+        history.append(values + [fmu.getBoolean([flag])[0]])
+        if k == 59:
+            saved = fmu.getFMUstate()
+            serial = fmu.serializeFMUstate(saved)
+    assert history[-1][3] > 0.0  # something was dissipated
+    # restore in memory and replay the second half: identical outputs
+    for state in (saved, fmu.deSerializeFMUstate(serial)):
+        fmu.setFMUstate(state)
+        for k in range(60, 120):
+            t = k * h
+            fmu.setReal(inp, inputs_at(t))
+            fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+            assert fmu.getReal(out) + [fmu.getBoolean([flag])[0]] == history[k]
+    fmu.freeFMUstate(saved)
+    fmu.terminate()
+    fmu.freeInstance()
+    # the model's own state is JSON-safe and restores exactly
+    state = json.loads(json.dumps(direct.get_state()))
+    again = MODELS[model]({})
+    again.set_state(state)
+    assert again.outputs() == direct.outputs()
+    p, v = np.array([1.0, 5.0, 0.0]), np.array([2.0, 0.1, 0.0])
+    assert np.array_equal(again.force(1.3, p, v), direct.force(1.3, p, v))
+
+
+@pytest.mark.parametrize(
+    ("reals", "strings", "fragments"),
+    [
+        ({"outer_bottom_thickness": -0.01}, {}, ["outer_bottom_thickness", "-0.01", "(0, inf) m"]),
+        ({"girder_thickness": -0.002}, {}, ["girder_thickness", "[0, inf) m"]),
+        ({}, {"girder_positions": "-4.6 0 17.5"}, ["girder_positions", "17.5", "16.1"]),
+        ({"hull_breadth": 20.0}, {}, ["girder_positions", "13.8", "hull_breadth/2 = 10"]),
+        (
+            {"ultimate_stress": 300e6},
+            {},
+            ["ultimate_stress", "300000000.0 Pa", "yield_stress = 3.15e+08"],
+        ),
+        ({}, {"girder_positions": "0 x 4.6"}, ["girder_positions", "item 2 'x'"]),
+    ],
+)
+def test_bad_parameters_rejected_with_located_message(
+    build_model_fmu, unzipped, reals, strings, fragments
+):
+    path = build_model_fmu("bottom_structure")
+    MESSAGES.clear()
+    fmu, _ = instantiate(path, unzipped["bottom_structure"], "bad", reals, strings)
+    with pytest.raises(FMICallException):
+        fmu.exitInitializationMode()
+    _FATAL.append(fmu)
+    text = " | ".join(MESSAGES)
+    for fragment in fragments:
+        assert fragment in text
+    assert "BottomStructure" in text
+
+
+def test_bad_table_rejected_with_located_message(build_model_fmu, unzipped, tmp_path):
+    table = tmp_path / "bad.csv"
+    table.write_text("penetration,horizontal_force,vertical_force\n0,0,0\n0.5,1e6,oops\n")
+    MESSAGES.clear()
+    path = build_model_fmu("tabulated_structure")
+    fmu, _ = instantiate(
+        path, unzipped["tabulated_structure"], "badtable", strings={"table_file": str(table)}
+    )
+    with pytest.raises(FMICallException):
+        fmu.exitInitializationMode()
+    _FATAL.append(fmu)
+    text = " | ".join(MESSAGES)
+    for fragment in ("table_file", "bad.csv", "line 3", "vertical_force", "'oops'"):
+        assert fragment in text

@@ -1,0 +1,89 @@
+"""Per-query time of the rock contact search on a coarse (~1k panels) and a fine (~100k
+panels) hull mesh at the same block density (the automatic block size of 3 mean panel edges
+keeps ~25-30 panels per occupied block), and their ratio. The issue's criterion: ratio < 3,
+i.e. the search must not scan all panels (brute force grows ~100x between the two meshes).
+
+Queries are representative of a grounding: the rock tip under the bottom of the fore body,
+from 3 m below the keel (clearance, upward ray) to 2 m inside the hull (penetration), with
+small heel and trim and any heading. Each query = ``ContactGrid.query`` (one or two ray
+marches), exactly what ``SeabedModel.evaluate`` calls per step.
+
+Usage: ``python benchmarks/contact_search.py [--queries N] [--repeats R]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from fmus.common.frames import rotation_body_to_earth  # noqa: E402
+from fmus.seabed.contact_search import ContactGrid, brute_force_contact  # noqa: E402
+from fmus.seabed.hull_mesh import generate_hull  # noqa: E402
+
+
+def make_queries(n: int, seed: int = 7) -> list[tuple[tuple[float, ...], tuple[float, ...]]]:
+    rng = np.random.default_rng(seed)
+    queries = []
+    for _ in range(n):
+        roll, pitch = rng.uniform(-0.05, 0.05, 2)
+        rot = rotation_body_to_earth(roll, pitch, rng.uniform(-math.pi, math.pi))
+        down = tuple(float(c) for c in rot[2, :])  # earth z in the body frame (R^T e_z)
+        tip = (rng.uniform(0.0, 80.0), rng.uniform(-12.0, 12.0), 11.0 + rng.uniform(-2.0, 3.0))
+        queries.append((tip, down))
+    return queries
+
+
+def time_queries(grid: ContactGrid, queries, repeats: int) -> float:
+    """Best-of-``repeats`` mean time per query [s]."""
+    best = math.inf
+    for _ in range(repeats):
+        start = time.perf_counter()
+        for tip, down in queries:
+            grid.query(tip, down)
+        best = min(best, (time.perf_counter() - start) / len(queries))
+    return best
+
+
+def run(n_queries: int = 2000, repeats: int = 3) -> dict[str, float]:
+    queries = make_queries(n_queries)
+    result: dict[str, float] = {}
+    for label, resolution in (("coarse", 6.0), ("fine", 0.6)):
+        mesh = generate_hull(resolution=resolution)
+        start = time.perf_counter()
+        grid = ContactGrid(mesh)
+        result[f"{label}_build_s"] = time.perf_counter() - start
+        result[f"{label}_panels"] = mesh.n_triangles
+        result[f"{label}_block_size_m"] = grid.block_size
+        result[f"{label}_panels_per_block"] = grid.mean_panels_per_block
+        result[f"{label}_query_us"] = 1e6 * time_queries(grid, queries, repeats)
+        if label == "fine":  # the scan the sub-blocks avoid, on a few queries
+            start = time.perf_counter()
+            for tip, down in queries[:50]:
+                brute_force_contact(mesh, tip, down)
+            result["fine_brute_force_query_us"] = 1e6 * (time.perf_counter() - start) / 50
+    result["ratio_fine_to_coarse"] = result["fine_query_us"] / result["coarse_query_us"]
+    return result
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--queries", type=int, default=2000)
+    parser.add_argument("--repeats", type=int, default=3)
+    args = parser.parse_args(argv)
+    result = run(args.queries, args.repeats)
+    print(json.dumps({k: round(v, 3) for k, v in result.items()}, indent=2))
+    ok = result["ratio_fine_to_coarse"] < 3.0
+    print(f"ratio {result['ratio_fine_to_coarse']:.2f} {'< 3: OK' if ok else '>= 3: FAIL'}")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -348,7 +348,13 @@ class SoftSeabed:
         # cull blocks: runs of CULL_BLOCK consecutive panels with their body-frame bounding box
         corner_sorted = corner[order]
         #: corner offsets from the centroid, (m, 3, 3): the vertical extent of each panel
-        self.offsets = np.ascontiguousarray(corner_sorted - self.centroids[:, None, :])
+        self.offsets = np.ascontiguousarray(
+            (corner_sorted - self.centroids[:, None, :]).reshape(-1, 9)
+        )  # columns x0 y0 z0 x1 y1 z1 x2 y2 z2
+        # centroid and corner-offset columns side by side: one gather per evaluate
+        self.panel_table = np.ascontiguousarray(
+            np.column_stack((self.cx, self.cy, self.cz, self.offsets))
+        )
         self.block_of = np.arange(self.n_panels) // CULL_BLOCK
         n_b = int(self.block_of[-1]) + 1
         starts = np.arange(n_b) * CULL_BLOCK
@@ -376,18 +382,19 @@ class SoftSeabed:
         if not near.any():
             return None
         cand = np.flatnonzero(near[self.block_of]) if not near.all() else None
-        if cand is None:
-            cx, cy, cz, offsets = self.cx, self.cy, self.cz, self.offsets
-        else:
-            cx, cy, cz, offsets = self.cx[cand], self.cy[cand], self.cz[cand], self.offsets[cand]
+        table = self.panel_table if cand is None else self.panel_table[cand]
+        cx, cy, cz = table[:, 0], table[:, 1], table[:, 2]
         en = r[0, 0] * cx + r[0, 1] * cy + r[0, 2] * cz + position[0]
         ee = r[1, 0] * cx + r[1, 1] * cy + r[1, 2] * cz + position[1]
         ed = r[2, 0] * cx + r[2, 1] * cy + r[2, 2] * cz + position[2]
         s = (en - bed.toe_north) * bed.cos_az + (ee - bed.toe_east) * bed.sin_az
         h_vert = ed - bed.depth_of_distance(s)
         # vertical extent of each panel about its centroid (earth z of the corner offsets)
-        dz = offsets @ r[2]
-        h_low = h_vert + dz.max(axis=1)  # depth of the deepest corner below the bed
+        r20, r21, r22 = r[2]
+        dz0 = table[:, 3] * r20 + table[:, 4] * r21 + table[:, 5] * r22
+        dz1 = table[:, 6] * r20 + table[:, 7] * r21 + table[:, 8] * r22
+        dz2 = table[:, 9] * r20 + table[:, 10] * r21 + table[:, 11] * r22
+        h_low = h_vert + np.maximum(np.maximum(dz0, dz1), dz2)  # deepest corner below the bed
         sel = np.flatnonzero(h_low > 0.0)
         if sel.size == 0:
             return None
@@ -395,7 +402,7 @@ class SoftSeabed:
         s = s[sel]
         h_vert = h_vert[sel]
         h_low = h_low[sel]
-        h_high = h_vert + dz[sel].min(axis=1)  # depth of the highest corner
+        h_high = h_vert + np.minimum(np.minimum(dz0[sel], dz1[sel]), dz2[sel])  # highest corner
         # buried fraction of the panel, linear in the bed level between its corners (exact at
         # 0 and 1): the reaction grows continuously as a panel enters the soil
         span = h_low - h_high
@@ -406,7 +413,11 @@ class SoftSeabed:
         cos_incl = -self._bed_table[seg, 2]
         n = self.normals[idx]
         # cosine between the hull outward normal and the direction into the soil
-        into_soil = -(n * bed_normal_body).sum(axis=1)
+        into_soil = -(
+            n[:, 0] * bed_normal_body[:, 0]
+            + n[:, 1] * bed_normal_body[:, 1]
+            + n[:, 2] * bed_normal_body[:, 2]
+        )
         strips = self.strip[idx]
         y_lo, y_hi = self.y_lo[idx], self.y_hi[idx]
         width = self._strip_extent(strips, y_lo, y_hi)

@@ -214,3 +214,31 @@ def test_bad_table_rejected_with_located_message(build_model_fmu, unzipped, tmp_
     text = " | ".join(MESSAGES)
     for fragment in ("table_file", "bad.csv", "line 3", "vertical_force", "'oops'"):
         assert fragment in text
+
+
+@pytest.mark.parametrize("model", list(MODELS))
+def test_direct_feedthrough_force_follows_inputs_before_the_step(build_model_fmu, unzipped, model):
+    """Outputs declared dependent on inputs: setting inputs updates the force at once (from
+    the committed state), as a Jacobi or iterative master expects; energies wait for doStep."""
+    path = build_model_fmu(model)
+    fmu, vr = instantiate(path, unzipped[model], f"{model}-feedthrough")
+    fmu.exitInitializationMode()
+    inp = [vr[n] for n in INPUT_NAMES]
+    force_refs = [vr[f"contact_force_{c}"] for c in "xyz"]
+    u = [1.2, 0.5, 5.0, 11.0, 3.0, 0.0, 0.0]
+    fmu.setReal(inp, u)
+    expected = MODELS[model]({}).force(u[0], np.array(u[1:4]), np.array(u[4:7]))
+    assert fmu.getReal(force_refs) == pytest.approx(list(expected), rel=1e-14)
+    assert fmu.getReal([vr["dissipated_energy"]]) == [0.0]
+    fmu.terminate()
+    fmu.freeInstance()
+
+
+@pytest.mark.parametrize("model", list(MODELS))
+def test_default_experiment_runs_with_zero_force(build_model_fmu, model):
+    from fmpy import simulate_fmu
+
+    result = simulate_fmu(str(build_model_fmu(model)))
+    assert float(result["time"][-1]) == pytest.approx(40.0)
+    for name in ("contact_force_x", "contact_force_z", "dissipated_energy"):
+        assert np.all(result[name] == 0.0)

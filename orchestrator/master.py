@@ -28,6 +28,7 @@ import logging
 import math
 import shutil
 import time as _time
+import weakref
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -109,6 +110,7 @@ class FmuFile:
 
 
 _FILES: dict[tuple[str, int, int], FmuFile] = {}
+_KEEP_ALIVE: list[Any] = []
 
 
 def load_fmu_file(path: Path | str) -> FmuFile:
@@ -241,6 +243,17 @@ class Instance:
 
 
 # --- the master ------------------------------------------------------------------------------
+def _weak_logger(ref: weakref.ref) -> Callable[..., None]:
+    """A logger callback that reaches its master without keeping it alive."""
+
+    def logger(env: Any, instance: bytes, status: int, category: bytes, message: bytes) -> None:
+        master = ref()
+        if master is not None:
+            master._on_log(env, instance, status, category, message)
+
+    return logger
+
+
 class Master:
     """Couples FMU instances through a connection graph.
 
@@ -269,7 +282,7 @@ class Master:
         if not fmus:
             raise CouplingError("a co-simulation needs at least one FMU")
         self._messages: list[tuple[str, int, str]] = []
-        self._logger_fn = fmi2CallbackLoggerTYPE(self._on_log)
+        self._logger_fn = fmi2CallbackLoggerTYPE(_weak_logger(weakref.ref(self)))
         cb = fmi2CallbackFunctions()
         cb.logger = self._logger_fn
         from fmpy.fmi2 import calloc, free
@@ -277,6 +290,10 @@ class Master:
         cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
         cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
         self._callbacks = cb
+        # pythonfmu may still call the logger after fmi2FreeInstance (its Python-side slave
+        # is finalised later), so the callbacks must outlive this master: keep them for the
+        # process (a few hundred bytes per master; sweeps reuse masters).
+        _KEEP_ALIVE.append((cb, self._logger_fn))
 
         self.files = {name: load_fmu_file(path) for name, path in fmus.items()}
         ports = {name: f.ports(name) for name, f in self.files.items()}

@@ -226,3 +226,13 @@ def test_without_default_wiring_only_the_given_connections_exist(tmp_path: Path)
     s = load_scenario(write(tmp_path, text))
     assert s.default_wiring is False
     assert s.add_connections == ["ShipDynamics.north -> Seabed.north"]
+
+
+def test_controls_become_ship_start_values_and_tables(tmp_path: Path) -> None:
+    text = BASE.replace(
+        "[structure]",
+        "[controls]\nrudder_angle = 0.1\nthrust_ratio = [[0.0, 1.0], [10.0, 0.0]]\n[structure]",
+    )
+    ship = load_scenario(write(tmp_path, text)).role("ship")
+    assert ship.start_values == {"rudder_angle": 0.1, "thrust_ratio": 1.0}
+    assert ship.tables == {"thrust_ratio": ([0.0, 10.0], [1.0, 0.0])}

@@ -3,8 +3,8 @@
 The reference for "the swap is complete" is the same system assembled two independent ways:
 the tabulated structure chosen by model name (our build cache) and the same FMU given as a
 foreign file path (validated from its modelDescription, wired from its ports). Both must give
-bit-identical time series; the ship must feel the tabulated force (its contact work equals
-minus the structure's dissipated + friction energy only in sign sense: it is negative).
+bit-identical time series. The ship must feel the tabulated force: zero force without
+penetration, a force resisting the forward motion, and negative contact work on the ship.
 """
 
 from __future__ import annotations

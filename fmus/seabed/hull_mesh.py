@@ -253,36 +253,30 @@ def _rings(form: _HullForm, xs: np.ndarray, dy: np.ndarray, dz: np.ndarray) -> n
 
 
 def _underwater_volume(form: _HullForm, n_x: int = 241, k: int = 256) -> float:
-    """Displaced volume (z >= 0 part) by sections: shoelace area of each polygon clipped at
+    """Displaced volume (z >= 0 part) by sections: area of each section polygon clipped at
     the waterline, integrated along x with the trapezoidal rule."""
     dy, dz = _directions(form, k)
     x_end = form.x_tip if form.bulb else 0.5 * form.L
     xs = np.unique(np.concatenate([np.linspace(-0.5 * form.L, x_end, n_x), [0.5 * form.L]]))
-    areas = []
-    for ring in _rings(form, xs, dy, dz):
-        areas.append(_clipped_area(ring[:, 1], ring[:, 2]))
-    a = np.asarray(areas)
-    return float(np.sum(0.5 * (a[1:] + a[:-1]) * np.diff(xs)))
+    rings = _rings(form, xs, dy, dz)
+    areas = _clipped_areas(rings[:, :, 1], rings[:, :, 2])
+    return float(np.sum(0.5 * (areas[1:] + areas[:-1]) * np.diff(xs)))
 
 
-def _clipped_area(y: np.ndarray, z: np.ndarray) -> float:
-    """Area of the closed polygon (y, z) restricted to z >= 0 (Sutherland-Hodgman clip)."""
-    out_y, out_z = [], []
-    n = len(y)
-    for i in range(n):
-        y0, z0, y1, z1 = y[i], z[i], y[(i + 1) % n], z[(i + 1) % n]
-        in0, in1 = z0 >= 0.0, z1 >= 0.0
-        if in0:
-            out_y.append(y0)
-            out_z.append(z0)
-        if in0 != in1:
-            s = z0 / (z0 - z1)
-            out_y.append(y0 + s * (y1 - y0))
-            out_z.append(0.0)
-    if len(out_y) < 3:
-        return 0.0
-    py, pz = np.array(out_y), np.array(out_z)
-    return 0.5 * abs(float(np.dot(py, np.roll(pz, -1)) - np.dot(pz, np.roll(py, -1))))
+def _clipped_areas(y: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """Areas of closed polygons (rows of ``y``, ``z``) restricted to z >= 0.
+
+    Shoelace sum over the edges clipped to z >= 0; the closing segments along the waterline
+    have z = 0 at both ends and add nothing to the sum, so they need no construction."""
+    y1, z1 = np.roll(y, -1, axis=1), np.roll(z, -1, axis=1)
+    in0, in1 = z >= 0.0, z1 >= 0.0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = np.where(in0 != in1, z / (z - z1), 0.0)
+    yc = y + s * (y1 - y)  # waterline crossing of the edge (z = 0)
+    ay, az = np.where(in0, y, yc), np.where(in0, z, 0.0)
+    by, bz = np.where(in1, y1, yc), np.where(in1, z1, 0.0)
+    contribution = np.where(in0 | in1, ay * bz - by * az, 0.0)
+    return 0.5 * np.abs(contribution.sum(axis=1))
 
 
 def generate_hull(

@@ -71,8 +71,11 @@ class Seabed(GroundsimSlave):
             values[refs[2]] = z
 
     def update_outputs(self) -> None:
+        # at the end of initialisation the initial pose starts the history; at any later call
+        # (e.g. after a state restore) the outputs are only re-evaluated
         eta, nu = self._pose()
-        self._write(self.model.evaluate(eta, nu))
+        model = self.model
+        self._write(model.evaluate(eta, nu) if model.started else model.start(eta, nu))
 
     def advance(self, time: float, step_size: float) -> None:
         eta, nu = self._pose()

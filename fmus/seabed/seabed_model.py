@@ -218,6 +218,21 @@ class SeabedModel:
         )
 
     # --- history ------------------------------------------------------------------------
+    @property
+    def started(self) -> bool:
+        """Whether the history has begun (``start`` or a first ``commit``)."""
+        return self._nu_prev is not None
+
+    def start(self, eta: np.ndarray, nu: np.ndarray) -> SeabedOutputs:
+        """Record the initial pose as the start of the history (the FMU calls it at the end
+        of initialisation); returns the outputs there. Without it the first ``commit`` starts
+        the history and integrates no work over the step before it."""
+        nu = np.asarray(nu, dtype=float)
+        out = self.evaluate(eta, nu)
+        self._power = float(out.soil_force @ nu[:3] + out.soil_moment @ nu[3:])
+        self._nu_prev = nu.tolist()
+        return out
+
     def commit(self, eta: np.ndarray, nu: np.ndarray, dt: float) -> SeabedOutputs:
         """Accept the pose at the end of a step of length ``dt`` [s]: update the acceleration
         estimate, the soil history and ``soil_work``; returns the outputs at that pose."""
@@ -225,11 +240,13 @@ class SeabedModel:
         if self.soil is None:
             self._nu_prev = nu.tolist()
             return self.evaluate(eta, nu)
-        if self._nu_prev is not None and dt > 0.0:
+        started = self._nu_prev is not None
+        if started and dt > 0.0:
             self._nu_dot = (nu - np.array(self._nu_prev)) / dt
         out = self.evaluate(eta, nu)
         power = float(out.soil_force @ nu[:3] + out.soil_moment @ nu[3:])
-        self.soil_work -= 0.5 * (self._power + power) * dt
+        if started:
+            self.soil_work -= 0.5 * (self._power + power) * dt
         self._power = power
         rotation = rotation_body_to_earth(float(eta[3]), float(eta[4]), float(eta[5]))
         position = np.array([float(eta[0]), float(eta[1]), float(eta[2])])

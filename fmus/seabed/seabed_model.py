@@ -63,6 +63,30 @@ class SeabedOutputs:
     soil_moment: np.ndarray
 
 
+def outputs_by_name(out: SeabedOutputs, soil_work: float) -> dict[str, float | bool]:
+    """The FMU's output ports (names of ``seabed_parameters.OUTPUTS``) from ``out``."""
+    (px, py, pz), (vx, vy, vz) = out.contact_point.tolist(), out.contact_velocity.tolist()
+    (fx, fy, fz), (mx, my, mz) = out.soil_force.tolist(), out.soil_moment.tolist()
+    return {
+        "penetration": out.penetration,
+        "clearance": out.clearance,
+        "contact_point_x": px,
+        "contact_point_y": py,
+        "contact_point_z": pz,
+        "contact_velocity_x": vx,
+        "contact_velocity_y": vy,
+        "contact_velocity_z": vz,
+        "in_contact": out.in_contact,
+        "soil_force_x": fx,
+        "soil_force_y": fy,
+        "soil_force_z": fz,
+        "soil_moment_x": mx,
+        "soil_moment_y": my,
+        "soil_moment_z": mz,
+        "soil_work": float(soil_work),
+    }
+
+
 def build_hull(parameters: Mapping[str, Any]) -> tuple[HullMesh, ContactGrid]:
     """Hull mesh (loaded or generated) and its contact grid for checked ``parameters``."""
     key = tuple(
@@ -216,6 +240,11 @@ class SeabedModel:
             np.asarray(force, dtype=float),
             np.asarray(moment, dtype=float),
         )
+
+    def outputs(self, eta: np.ndarray, nu: np.ndarray) -> dict[str, float | bool]:
+        """Every FMU output by its port name (DESIGN.md section 2 + ``soil_work``) at a pose,
+        without changing state: the direct mode's record of what the FMU would output."""
+        return outputs_by_name(self.evaluate(eta, nu), self.soil_work)
 
     # --- history ------------------------------------------------------------------------
     @property

@@ -160,15 +160,10 @@ def test_fmu_outputs_equal_direct_model_and_state_restores_exactly(seabed_fmu, u
             inst.fmu.doStep(0.05 * (k - 1), 0.05)
             eta = np.array([inputs[n] for n in INPUT_NAMES[:6]])
             nu = np.array([inputs[n] for n in INPUT_NAMES[6:]])
-            direct = model.commit(eta, nu, 0.05)
+            model.commit(eta, nu, 0.05)
             out = inst.outputs()
             history.append(out)
-            assert out["penetration"] == direct.penetration
-            assert out["in_contact"] == direct.in_contact
-            assert [out[f"contact_point_{c}"] for c in "xyz"] == direct.contact_point.tolist()
-            assert [out[f"contact_velocity_{c}"] for c in "xyz"] == (
-                direct.contact_velocity.tolist()
-            )
+            assert out == model.outputs(eta, nu)  # every port, bit for bit
             if k == 100:
                 state = inst.fmu.getFMUstate()
                 serialised = inst.fmu.serializeFMUstate(state)

@@ -95,8 +95,10 @@ class IterativeGaussSeidel(CouplingAlgorithm):
 
     def step(self, system: Any, t: float, h: float) -> None:
         order = system.order
-        states = [inst.get_state() for inst in order]
+        states: list[Any] = []
         try:
+            for inst in order:
+                states.append(inst.get_state())
             previous: tuple[np.ndarray, np.ndarray] | None = None
             k = 0
             converged = False

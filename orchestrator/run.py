@@ -99,7 +99,7 @@ def _progress_callback(enabled: bool, end_time: float) -> tuple[Callable | None,
         bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} s [{elapsed}<{remaining}]",
     )
 
-    def update(t: float, end: float) -> None:
+    def update(t: float, end: float | None = None) -> None:  # (t) or (t, end) callers
         bar.n = t
         bar.refresh()
 

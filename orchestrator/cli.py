@@ -62,7 +62,7 @@ def _parser() -> argparse.ArgumentParser:
     )
     p.add_argument("-v", "--verbose", action="store_true", help="show log messages")
     sub = p.add_subparsers(dest="command", required=True)
-    r = sub.add_parser("run", help="run a scenario file (TOML)")
+    r = sub.add_parser("run", help="run a scenario file (TOML, or an .ssp archive)")
     r.add_argument("scenario", type=Path)
     r.add_argument(
         "--out", type=Path, default=None, help="results folder (default: results/<name>)"
@@ -83,6 +83,9 @@ def _parser() -> argparse.ArgumentParser:
     from orchestrator.sweep_runner import add_sweep_commands
 
     add_sweep_commands(sub)  # sweep, report (orchestrator/sweep_runner.py)
+    from orchestrator.osp import add_interop_commands
+
+    add_interop_commands(sub)  # export-osp, export-ssp (orchestrator/osp.py)
     return p
 
 

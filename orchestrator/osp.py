@@ -257,9 +257,10 @@ class SystemSpec:
 
 
 def exact_ns(seconds: float, what: str) -> int:
-    """``seconds`` as integer nanoseconds; ``InteropError`` unless it is exact to 1e-6 ns."""
+    """``seconds`` as integer nanoseconds; ``InteropError`` unless it is one to within 1e-3 ns
+    (far above the rounding of ``seconds * 1e9`` for any simulated time up to ~1e6 s)."""
     ns = round(seconds * NS_PER_S)
-    if abs(ns - seconds * NS_PER_S) > 1e-6 * max(1.0, abs(ns)) or (seconds > 0 and ns == 0):
+    if abs(ns - seconds * NS_PER_S) > 1e-3 or (seconds > 0 and ns == 0):
         raise InteropError(
             f"{what} = {seconds!r} s is not a whole number of nanoseconds; libcosim counts time "
             "in integer nanoseconds, so choose a value such as 0.02 or 0.025"
@@ -483,6 +484,9 @@ def run_libcosim(
             f"output_interval {output_interval!r} s is not a whole multiple of {h:g} s"
         )
 
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+
+    log_output_level(CosimLogLevel.WARNING)  # libcosim's default level logs every FMI call
     wall = _time.perf_counter()
     if is_ssp:
         ex = CosimExecution.from_ssp_file(str(p), step_size=h_ns if step_size else None)
@@ -556,3 +560,55 @@ def _file_times(p: Path) -> tuple[float | None, float | None]:
         float(end.text) if end is not None and end.text else None,
         float(step.text) if step is not None and step.text else None,
     )
+
+
+# --- command line ----------------------------------------------------------------------------------
+def add_interop_commands(subparsers: Any) -> None:
+    """Register ``export-osp`` and ``export-ssp`` on the ``groundsim`` subparsers object."""
+    p = subparsers.add_parser(
+        "export-osp",
+        help="write the system as an OSP folder (OspSystemStructure.xml, FMUs, OSP-IS files)",
+        description="Copy the scenario's FMUs into DIR and write OspSystemStructure.xml and "
+        "<Model>_OspModelDescription.xml for OSP libcosim (docs/interop.md).",
+    )
+    p.add_argument("scenario", type=Path, help="scenario file (TOML or .ssp)")
+    p.add_argument("dir", type=Path, help="output folder (created)")
+    p.set_defaults(func=_cmd_export_osp)
+    s = subparsers.add_parser(
+        "export-ssp",
+        help="write the system as an SSP 1.0 archive (.ssp)",
+        description="Write FILE.ssp: SystemStructure.ssd, the FMUs under resources/ and one "
+        ".ssv parameter set per component (docs/interop.md).",
+    )
+    s.add_argument("scenario", type=Path, help="scenario file (TOML or .ssp)")
+    s.add_argument("file", type=Path, help="archive to write (.ssp)")
+    s.set_defaults(func=_cmd_export_ssp)
+
+
+def _cmd_export_osp(args: Any) -> int:
+    import sys
+
+    try:
+        path = export_osp(args.scenario, args.dir)
+    except InteropError as error:
+        print(f"groundsim: error: {error}", file=sys.stderr)
+        return 2
+    print(path)
+    return 0
+
+
+def _cmd_export_ssp(args: Any) -> int:
+    import sys
+
+    from orchestrator.ssp import export_ssp
+
+    if args.file.suffix.lower() != ".ssp":
+        print(f"groundsim: error: {args.file}: the archive name must end in .ssp", file=sys.stderr)
+        return 2
+    try:
+        path = export_ssp(args.scenario, args.file)
+    except InteropError as error:
+        print(f"groundsim: error: {error}", file=sys.stderr)
+        return 2
+    print(path)
+    return 0

@@ -188,10 +188,14 @@ class Scenario:
 
 # --- loading -------------------------------------------------------------------------------------
 def load_scenario(path: Path | str) -> Scenario:
-    """Read and validate a TOML scenario file."""
+    """Read and validate a TOML scenario file (or an SSP archive: ``orchestrator.ssp``)."""
     p = Path(path)
     if not p.is_file():
         raise ScenarioError(f"{p}: scenario file not found")
+    if p.suffix.lower() == ".ssp":
+        from orchestrator.ssp import load_ssp
+
+        return load_ssp(p)
     try:
         data = tomllib.loads(p.read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as error:
@@ -539,7 +543,10 @@ def _parse_fmu_section(
                 f"{ctx.where}: unknown key {section}.start.{key}; inputs of {model}: "
                 + ", ".join(sorted(inputs))
             )
-        spec.start_values[key] = _coerce(ctx, f"{section}.start.{key}", inputs[key], value)
+        value = _coerce(ctx, f"{section}.start.{key}", inputs[key], value)
+        if isinstance(value, float) and not math.isfinite(value):
+            raise ctx.error(f"{section}.start.{key}", value, "a finite number")
+        spec.start_values[key] = value
     spec.complete = {n: spec.parameters.get(n, v.start) for n, v in params.items()}
     return spec
 

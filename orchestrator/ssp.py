@@ -429,16 +429,21 @@ def ssp_scenario_data(path: Path | str) -> dict[str, Any]:
 
 def load_ssp(path: Path | str) -> Any:
     """A validated ``Scenario`` equivalent to the SSP archive at ``path`` (for our master)."""
-    from orchestrator.scenario import parse_scenario
+    from orchestrator.scenario import ScenarioError, parse_scenario
 
-    return parse_scenario(ssp_scenario_data(path), Path(path))
+    try:
+        data = ssp_scenario_data(path)
+    except (InteropError, zipfile.BadZipFile, OSError) as error:
+        raise ScenarioError(f"{path}: cannot read the SSP archive: {error}") from None
+    return parse_scenario(data, Path(path))
 
 
 # --- fmpy's SSP runner -----------------------------------------------------------------------------
 def run_fmpy_ssp(
     path: Path | str, *, stop_time: float | None = None, step_size: float | None = None
 ) -> Any:
-    """Run an archive with ``fmpy.ssp.simulation.simulate_ssp``; returns a ``TimeSeries``.
+    """Run an archive with ``fmpy.ssp.simulation.simulate_ssp``; returns a ``TimeSeries`` of
+    the output connectors (``"<component>.<output>"``).
 
     fmpy 0.3.32's runner applies no ParameterBindings of its own, so the components' parameter
     sets are passed to it as one parameter set (names ``<component>.<variable>``), with the
@@ -483,7 +488,13 @@ def run_fmpy_ssp(
         )
     finally:
         fmpy_ssp.set_value = original
-    names = [n for n in rows.dtype.names if n != "time"]
+    outputs = {
+        f"{c.name}.{n}"
+        for c in ssd.components
+        for n, kind, _, _ in c.connectors
+        if kind == "output"
+    }
+    names = [n for n in rows.dtype.names if n in outputs]
     times = np.asarray(rows["time"], dtype=float) + h
     return TimeSeries(times, {n: np.asarray(rows[n], dtype=float) for n in names})
 

@@ -1,0 +1,111 @@
+"""The exported OSP system run in OSP libcosim (libcosimpy) against our own fmpy master.
+
+Reference case: the hard-grounding reference case of the validation README (section 3),
+shortened to 10 s of simulated time so the test stays fast (contact starts at about 4 s; by
+10 s the rock has torn about 25 m of bottom). Same FMUs, same macro step 0.02 s.
+
+- libcosim's fixed-step algorithm is Jacobi (every simulator steps on the previous
+  communication point's inputs), so its summary must equal our Jacobi master's: tolerance
+  0.5 % (issue 6); in practice they agree to rounding.
+- Against our Gauss-Seidel master the two differ by the coupling error of their schemes.
+  Both are first order in the macro step, so the error of each at h is estimated by
+  Richardson extrapolation from its own runs at h and h/2: e(h) ~ 2 |S(h) - S(h/2)|. The
+  libcosim-vs-Gauss-Seidel difference must lie within 2 (e_J + e_GS) (a factor 2 of safety on
+  a first-order estimate), plus a floor at rounding level.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from orchestrator.osp import export_osp, libcosim_available, run_libcosim
+from orchestrator.run import run_scenario
+from orchestrator.scenario import parse_scenario
+from orchestrator.summary import summarize_timeseries
+
+pytestmark = pytest.mark.skipif(libcosim_available() is not None, reason=str(libcosim_available()))
+
+MODELS = ("ship_dynamics", "seabed", "bottom_structure")
+H = 0.02
+END = 10.0
+REFERENCE = {
+    "title": "hard grounding reference case (validation README section 3), 10 s",
+    "master": {"algorithm": "jacobi", "macro_step": H, "end_time": END},
+    "ship": {"initial_surge_velocity": 5.0},
+    "controls": {"rudder_angle": 0.0, "thrust_ratio": 1.0},
+    "seabed": {"seabed_type": "rock", "rock_north": 107.0, "rock_east": 5.0, "rock_depth": 9.5},
+    "structure": {"fmu": "BottomStructure"},
+}
+#: compared summary quantities and their absolute floors (rounding level of each)
+KEYS = {
+    "stopping_distance": 1e-9,
+    "max_penetration": 1e-9,
+    "damage_length": 1e-9,
+    "damage_width": 1e-9,
+    "dissipated_energy": 1e-3,
+    "friction_energy": 1e-3,
+    "initial_kinetic_energy": 1e-3,
+    "final_heel": 1e-9,
+    "max_bow_rise": 1e-9,
+}
+
+
+@pytest.fixture(scope="module")
+def fmus(build_model_fmu) -> dict[str, Path]:
+    return {p.stem: p for p in (build_model_fmu(m) for m in MODELS)}
+
+
+@pytest.fixture(scope="module")
+def scenario():
+    return parse_scenario(REFERENCE)
+
+
+@pytest.fixture(scope="module")
+def libcosim_summary(scenario, fmus, tmp_path_factory):
+    config = export_osp(scenario, tmp_path_factory.mktemp("osp"), fmus=fmus)
+    result = run_libcosim(config)
+    assert result.complete, result.error
+    assert result.timeseries.time[-1] == pytest.approx(END)
+    ts = result.timeseries
+    return summarize(ts.time, ts.columns, scenario)
+
+
+def summarize(time, columns, scenario):
+    ship = scenario.ship
+    return summarize_timeseries(time, columns, length_pp=ship["length_pp"], draught=ship["draught"])
+
+
+def ours(scenario, fmus, algorithm, h):
+    result = run_scenario(scenario, algorithm=algorithm, macro_step=h, fmus=fmus, plots=False)
+    assert result.complete, result.error
+    return result.summary
+
+
+def test_contact_happens_in_the_shortened_case(libcosim_summary):
+    assert libcosim_summary["damage_length"] > 10.0
+    assert libcosim_summary["max_penetration"] > 0.5
+
+
+def test_libcosim_equals_our_jacobi_master_within_half_a_percent(libcosim_summary, scenario, fmus):
+    jacobi = ours(scenario, fmus, "jacobi", H)
+    for key, floor in KEYS.items():
+        a, b = libcosim_summary[key], jacobi[key]
+        assert abs(a - b) <= 0.005 * max(abs(a), abs(b)) + floor, (key, a, b)
+    assert libcosim_summary["inner_bottom_breached"] == jacobi["inner_bottom_breached"]
+
+
+def test_libcosim_differs_from_gauss_seidel_by_the_predicted_coupling_error(
+    libcosim_summary, scenario, fmus
+):
+    gs_h, gs_h2 = (
+        ours(scenario, fmus, "gauss-seidel", H),
+        ours(scenario, fmus, "gauss-seidel", H / 2),
+    )
+    j_h, j_h2 = ours(scenario, fmus, "jacobi", H), ours(scenario, fmus, "jacobi", H / 2)
+    for key, floor in KEYS.items():
+        e_gs = 2.0 * abs(gs_h[key] - gs_h2[key])
+        e_j = 2.0 * abs(j_h[key] - j_h2[key])
+        diff = abs(libcosim_summary[key] - gs_h[key])
+        assert diff <= 2.0 * (e_gs + e_j) + floor, (key, diff, e_gs, e_j)

@@ -517,7 +517,7 @@ def _check_extent(
             if rlo <= ratio / factor <= rhi:
                 raise MeshFileError(
                     f"{where}: {label} {value:g} m vs {what} = {expected:g} m: looks like "
-                    f"{unit}; load with scale = {fix * scale:g}"
+                    f"{unit}; use scale (FMU parameter mesh_scale) = {fix * scale:g}"
                 )
         raise MeshFileError(
             f"{where}: {label} {value:g} m does not match {what} = {expected:g} m "

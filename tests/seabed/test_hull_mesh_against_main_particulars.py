@@ -142,7 +142,10 @@ def test_good_mesh_file_loads_with_outward_normals(tmp_path, suffix):
         (lambda p: p.write_text("solid hull\n facet normal oops\nendsolid\n"), "hull.stl"),
         (lambda p: p.write_bytes(b"\x00\x01garbage" * 3), "hull.stl"),
         (lambda p: write_box(p, drop_face=True), "not closed (watertight)"),
-        (lambda p: write_box(p, scale=1000.0), "looks like millimetres; load with scale = 0.001"),
+        (
+            lambda p: write_box(p, scale=1000.0),
+            "looks like millimetres; use scale (FMU parameter mesh_scale) = 0.001",
+        ),
         (lambda p: write_box(p, scale=100.0), "looks like centimetres"),
         (lambda p: write_box(p, scale=0.5), "does not match Lpp = 174 m"),
         (lambda p: write_box(p, degenerate=True), "degenerate (zero-area) triangle"),

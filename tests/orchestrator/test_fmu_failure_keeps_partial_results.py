@@ -71,3 +71,20 @@ def test_csv_round_trip_is_exact(tmp_path) -> None:
     assert back.units == ts.units
     assert json.loads((tmp_path / "u.json").read_text()) == ts.units
     assert sorted(p.name for p in tmp_path.iterdir()) == ["t.csv", "u.json"]  # no temp files
+
+
+def test_real_ship_fmu_refuses_a_non_finite_input(private_cache) -> None:
+    """Through the real ShipDynamics FMU: a NaN rudder angle (bypassing scenario validation,
+    which refuses it) is rejected by the FMU at the first step; the error carries the FMU's
+    message naming the input."""
+    from orchestrator.fmu_build import ensure_fmus
+
+    with Master({"ShipDynamics": ensure_fmus()["ShipDynamics"]}) as m:
+        r = m.run(1.0, 0.1, start_values={"ShipDynamics": {"rudder_angle": float("nan")}})
+        assert r.status == "incomplete"
+        assert "FMU ShipDynamics: fmi2DoStep failed (discard) at t = 0 s" in r.error
+        assert "rudder_angle = nan" in r.error
+        assert len(r.timeseries) == 1  # the initial row
+        ok = m.run(1.0, 0.1)
+        assert ok.complete, ok.error
+        assert ok.timeseries["ShipDynamics.north"][-1] > 0.0

@@ -153,6 +153,11 @@ def test_base_scenario_is_valid(tmp_path: Path) -> None:
             ["cannot remove connection", "does not exist"],
         ),
         ("[structure]", "[connections]\ndefault = 1\n[structure]", ["connections.default = 1"]),
+        (
+            "[ship]\n",
+            "[ship]\nstart = { rudder_angle = nan }\n",
+            ["ship.start.rudder_angle = nan", "a finite number"],
+        ),
     ],
 )
 def test_one_clear_error(tmp_path: Path, old: str, new: str, fragments: list[str]) -> None:

@@ -133,6 +133,9 @@ def test_good_mesh_file_loads_with_outward_normals(tmp_path, suffix):
     assert mesh.volume == pytest.approx(174.0 * 32.2 * 17.0, rel=1e-6)  # STL stores float32
     inward = load_mesh(write_box(tmp_path / f"inward{suffix}", flip=True), **PARTICULARS)
     assert inward.volume == pytest.approx(mesh.volume, rel=1e-6)  # flipped to outward
+    mm_file = write_box(tmp_path / f"mm{suffix}", scale=1000.0)
+    millimetres = load_mesh(mm_file, 0.001, **PARTICULARS)
+    assert millimetres.volume == pytest.approx(mesh.volume, rel=1e-6)
 
 
 @pytest.mark.parametrize(

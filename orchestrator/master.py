@@ -661,6 +661,14 @@ class Master:
                 self._mark_dirty()
                 raise
             status, error = INCOMPLETE, str(e)
+        except Exception as e:  # anything else mid-run (ctypes, OS): keep what was computed
+            if rows == 0:
+                self._mark_dirty()
+                raise
+            status, error = (
+                INCOMPLETE,
+                f"master failed at t = {t0 + n * h:g} s: {type(e).__name__}: {e}",
+            )
         finally:
             self._mark_dirty()
         wall = _time.perf_counter() - wall

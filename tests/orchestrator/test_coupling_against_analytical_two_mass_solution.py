@@ -19,6 +19,7 @@ import math
 import numpy as np
 import pytest
 
+from orchestrator.algorithms import GaussSeidel
 from orchestrator.master import Master
 
 M1, M2, K, D0 = 1.0, 2.0, 4.0, 0.1
@@ -151,3 +152,46 @@ def test_table_driven_input(toy_fmus) -> None:
             xs.append(x)
         np.testing.assert_allclose(r.timeseries["A.x_a"], xs, rtol=1e-13, atol=1e-16)
         np.testing.assert_allclose(r.timeseries["A.spring_force"], np.arange(11) * h, rtol=1e-13)
+
+
+class ReverseGaussSeidel(GaussSeidel):
+    """A new algorithm is a new class: Gauss-Seidel in reverse execution order."""
+
+    name = "reverse-gauss-seidel"
+
+    def step(self, system, t: float, h: float) -> None:
+        for inst in reversed(system.order):
+            inst.set_inputs()
+            inst.do_step(t, h)
+            inst.get_outputs()
+
+
+def test_a_new_algorithm_is_a_new_class(master: Master, toy_fmus) -> None:
+    mine = master.run(1.0, 0.01, parameters=PARAMS, algorithm=ReverseGaussSeidel())
+    with Master({"A": toy_fmus["ToyMass"], "B": toy_fmus["ToySpring"]}, order=["B", "A"]) as m:
+        reference = m.run(1.0, 0.01, parameters=PARAMS)
+    assert mine.algorithm == "reverse-gauss-seidel"
+    for name in reference.timeseries.names:
+        np.testing.assert_array_equal(mine.timeseries[name], reference.timeseries[name])
+
+
+class Exploding(GaussSeidel):
+    name = "exploding"
+
+    def __init__(self, after: int) -> None:
+        self.after = after
+        self.count = 0
+
+    def step(self, system, t: float, h: float) -> None:
+        if self.count == self.after:
+            raise RuntimeError("boom")
+        self.count += 1
+        super().step(system, t, h)
+
+
+def test_an_unexpected_error_mid_run_keeps_the_rows(master: Master) -> None:
+    r = master.run(1.0, 0.01, parameters=PARAMS, algorithm=Exploding(after=30))
+    assert r.status == "incomplete"
+    assert "RuntimeError: boom" in r.error and "t = 0.3 s" in r.error
+    assert len(r.timeseries) == 31
+    assert master.run(1.0, 0.01, parameters=PARAMS).complete

@@ -245,3 +245,26 @@ def test_non_finite_input_rejected(seabed_fmu, unzipped):
         assert any("pitch" in m for m in inst.messages)
     finally:
         inst.close()
+
+
+def test_two_instances_in_one_process_are_independent(seabed_fmu, unzipped):
+    params = ({"rock_east": 5.0}, {"rock_east": -3.0, "rock_depth": 10.0})
+    instances = [Instance(seabed_fmu, unzipped, name=f"twin{i}") for i in range(2)]
+    models = [SeabedModel(p) for p in params]
+    try:
+        for inst, p in zip(instances, params):
+            inst.start(parameters=p, inputs=trajectory(0))
+        for k in range(1, 120):
+            inputs = trajectory(k)
+            eta = np.array([inputs[n] for n in INPUT_NAMES[:6]])
+            nu = np.array([inputs[n] for n in INPUT_NAMES[6:]])
+            for inst, model in zip(instances, models):
+                inst.set_inputs(inputs)
+                inst.fmu.doStep(0.05 * (k - 1), 0.05)
+                model.commit(eta, nu, 0.05)
+                assert inst.outputs() == model.outputs(eta, nu)
+        a, b = (inst.outputs() for inst in instances)
+        assert b["contact_point_y"] < 0.0 < a["contact_point_y"]  # each its own rock
+    finally:
+        for inst in instances:
+            inst.close()

@@ -160,6 +160,9 @@ class _HullForm:
         else:
             xi, f = 0.0, 1.0
         b = 0.5 * self.B * f
+        if x > 0.0 and self.bow_shape == "v_bow":
+            # Pedersen's V-bow: flat bottom and plane sides, the bilge radius kept
+            return b, min(self.r0, b, self.T)
         r_end = min(b, self.T)
         r = self.r0 + (max(r_end, self.r0) - self.r0) * xi
         return b, min(r, b, self.T)

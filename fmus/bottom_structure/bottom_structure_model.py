@@ -12,7 +12,8 @@ Mechanisms summed into the plastic resistance per unit advance F_P (section 3):
 
 - outer plating (smeared stiffeners): membrane denting until rupture, then steady tearing with
   two curling flaps at the split angle theta, F = sigma0 t^1.5 sqrt(2 B tan(theta));
-- longitudinal girders inside the contact band: concertina crushing of the web (Zhang);
+- longitudinal girders inside the contact band: the lesser of web denting (concertina
+  crushing, Zhang) and web cutting (tearing of a web flap of the crush height);
 - transverse floors inside the contact band: concertina crushing (Zhang), once per floor;
 - inner bottom: membrane denting, rupture (breach) at the derived deflection, then tearing.
 
@@ -78,6 +79,23 @@ def tearing_force(flow_stress: float, thickness: float, width: float, split_angl
     """Steady tearing force of plating with curling flaps: the minimum over the rolling radius
     of ``curling_work_rate``, sigma0 t^1.5 sqrt(2 B tan(theta)) (theory section 3.1)."""
     return flow_stress * thickness**1.5 * math.sqrt(2.0 * width * math.tan(split_angle))
+
+
+def girder_resistance(
+    flow_stress: float,
+    thickness: float,
+    chord: float,
+    crush: float,
+    semi_apex_angle: float,
+) -> float:
+    """Work per unit advance of a girder web under the rock (theory section 3.2): the lesser
+    of denting, P_m(b, b)/b * crush with Zhang's P_m and b the crushed chord, and cutting,
+    ``tearing_force`` of the web over the crush height with the flap angle phi."""
+    if crush <= 0.0 or chord <= 0.0:
+        return 0.0
+    dent = zhang_mean_crushing_force(flow_stress, thickness, chord, chord) / chord * crush
+    cut = tearing_force(flow_stress, thickness, crush, semi_apex_angle)
+    return min(dent, cut)
 
 
 def zhang_fold_length(thickness: float, b1: float, b2: float) -> float:
@@ -192,6 +210,8 @@ class BottomStructureModel:
         self._n0_i = s0 * self.inner_thickness
         zc = ZHANG_FORCE_COEFFICIENT * s0
         self._girder_q = zc * p["girder_thickness"] ** (5.0 / 3.0)  # x B^(-2/3) x crush
+        # girder cutting: tearing_force of the web over the crush height, flap angle phi
+        self._girder_cut = s0 * p["girder_thickness"] ** 1.5 * math.sqrt(2.0 * math.tan(phi))
         self._floor_p = zc * p["floor_thickness"] ** (5.0 / 3.0)  # x B^(1/3) x crush
         self.floor_spacing = p["floor_spacing"]
         self.floor_origin = p["first_floor_position"]
@@ -329,7 +349,12 @@ class BottomStructureModel:
                     chord = 2.0 * math.sqrt(r_o * r_o - off * off)
                     crush = min(d - self._height_at(off), h)
                     if crush > 0.0:
-                        other += self._girder_q * chord ** (-2.0 / 3.0) * crush
+                        # least of two admissible modes: denting (concertina crushing of
+                        # the web) and cutting (web flap of height crush torn and pushed
+                        # aside by the flank at the rock angle)
+                        dent = self._girder_q * chord ** (-2.0 / 3.0) * crush
+                        cut = self._girder_cut * math.sqrt(crush)
+                        other += dent if dent < cut else cut
         # floors inside the band, each crushed once (theory 3.3)
         if self._floor_p > 0.0 and width > 0.0:
             x_lo = x - r_o

@@ -7,6 +7,8 @@ quadrature error of 4001 points); the girder term per unit advance must be P_m /
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -58,15 +60,31 @@ def test_floor_passage_energy_is_zhang_mean_force_times_crush(t_floor, d):
     assert energy == pytest.approx(zhang_pm(t_floor, width, width) * crush, rel=1e-3)
 
 
-@pytest.mark.parametrize("d", [0.6, 1.4, 2.5])
-def test_girder_crushing_per_unit_advance(d):
+@pytest.mark.parametrize("d", [0.45, 0.6, 0.9, 1.4, 1.9])
+def test_girder_term_is_the_lesser_of_zhang_denting_and_cutting(d):
     # rock centred on the centre girder: crush = min(delta, h), crushed length = 2 r(delta)
     one = BottomStructureModel({"girder_positions": "0", "floor_thickness": 0.0})
-    none = BottomStructureModel({"girder_positions": "", "floor_thickness": 0.0})
+    none = BottomStructureModel(  # same bays, no web
+        {"girder_positions": "0", "girder_thickness": 0.0, "floor_thickness": 0.0}
+    )
+    b = 2.0 * one.radius(d)
+    crush = min(d, 2.0)
+    extra = one.resistance_terms(d, 1.6, 0.0)[1] - none.resistance_terms(d, 1.6, 0.0)[1]
+    dent = zhang_pm(0.014, b, b) / b * crush
+    cut = SIGMA0 * 0.014**1.5 * math.sqrt(2.0 * crush * math.tan(math.pi / 4))
+    assert extra == pytest.approx(min(dent, cut), rel=1e-12)
+
+
+@pytest.mark.parametrize(("d", "mode"), [(0.1, "dent"), (1.9, "cut")])
+def test_girder_mode_switches_from_denting_to_cutting(d, mode):
+    one = BottomStructureModel({"girder_positions": "0", "floor_thickness": 0.0})
+    none = BottomStructureModel(  # same bays, no web
+        {"girder_positions": "0", "girder_thickness": 0.0, "floor_thickness": 0.0}
+    )
     b = 2.0 * one.radius(d)
     extra = one.resistance_terms(d, 1.6, 0.0)[1] - none.resistance_terms(d, 1.6, 0.0)[1]
-    # the girder also changes the bay (half span) of the inner-bottom denting: compare only
-    # below the inner bottom
-    if d < 2.0:
-        assert extra == pytest.approx(zhang_pm(0.014, b, b) / b * min(d, 2.0), rel=1e-12)
-    assert extra > 0.0
+    dent = zhang_pm(0.014, b, b) / b * d
+    cut = SIGMA0 * 0.014**1.5 * math.sqrt(2.0 * d)
+    # shallow: the web dents (crushes); deep: cutting is the lesser upper bound
+    assert (dent < cut) == (mode == "dent")
+    assert extra == pytest.approx(dent if mode == "dent" else cut, rel=1e-12)

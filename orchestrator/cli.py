@@ -160,12 +160,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         format="%(levelname)s %(name)s: %(message)s",
     )
     from orchestrator.connections import CouplingError
+    from orchestrator.master import FmuLoadError
     from orchestrator.scenario import ScenarioError
 
     commands = {"run": _cmd_run, "plot": _cmd_plot, "build-fmus": _cmd_build}
     try:
         return commands.get(args.command, getattr(args, "func", None))(args)
-    except (ScenarioError, CouplingError, _UserError, FileNotFoundError) as error:
+    except (ScenarioError, CouplingError, FmuLoadError, _UserError, FileNotFoundError) as error:
         print(f"groundsim: error: {error}", file=sys.stderr)
         return EXIT_USAGE
     except KeyboardInterrupt:

@@ -36,6 +36,8 @@ from typing import Any
 
 import numpy as np
 from fmpy import extract, read_model_description
+from fmpy import platform as fmpy_platform
+from fmpy import sharedLibraryExtension as fmpy_sharedLibraryExtension
 from fmpy.fmi2 import (
     FMU2Slave,
     fmi2CallbackAllocateMemoryTYPE,
@@ -84,6 +86,10 @@ class FmuError(RuntimeError):
         super().__init__(text)
 
 
+class FmuLoadError(ValueError):
+    """An FMU file that cannot be used here (missing, not co-simulation, no binary)."""
+
+
 # --- FMU files: extracted once per process ---------------------------------------------------
 @dataclass
 class FmuFile:
@@ -110,6 +116,8 @@ class FmuFile:
 
 
 _FILES: dict[tuple[str, int, int], FmuFile] = {}
+_PLATFORM = fmpy_platform
+_SUFFIX = fmpy_sharedLibraryExtension
 _KEEP_ALIVE: list[Any] = []
 
 
@@ -117,15 +125,29 @@ def load_fmu_file(path: Path | str) -> FmuFile:
     """Extract and read ``path`` once per process (keyed by path, size and mtime)."""
     p = Path(path).resolve()
     if not p.is_file():
-        raise FileNotFoundError(f"FMU file {p} does not exist")
+        raise FmuLoadError(f"FMU file {p} does not exist")
     st = p.stat()
     key = (str(p), st.st_size, st.st_mtime_ns)
     f = _FILES.get(key)
     if f is None:
-        md = read_model_description(str(p))
+        try:
+            md = read_model_description(str(p))
+        except Exception as error:
+            raise FmuLoadError(f"{p} is not a readable FMU: {error}") from None
         if md.coSimulation is None:
-            raise CouplingError(f"{p} has no co-simulation interface")
-        f = FmuFile(p, extract(str(p)), md)
+            raise FmuLoadError(f"{p} has no co-simulation interface")
+        unzip_dir = extract(str(p))
+        identifier = md.coSimulation.modelIdentifier
+        platform_dir = Path(unzip_dir) / "binaries" / _PLATFORM
+        if not (platform_dir / f"{identifier}{_SUFFIX}").is_file():
+            found = sorted(x.name for x in (Path(unzip_dir) / "binaries").glob("*"))
+            shutil.rmtree(unzip_dir, ignore_errors=True)
+            raise FmuLoadError(
+                f"{p} has no binary for this platform (binaries/{_PLATFORM}/{identifier}"
+                f"{_SUFFIX}); it has: {', '.join(found) or 'no binaries'}; rebuild it "
+                "(groundsim build-fmus) or clear the FMU cache"
+            )
+        f = FmuFile(p, unzip_dir, md)
         _FILES[key] = f
     return f
 
@@ -768,4 +790,4 @@ class Master:
             pass
 
 
-__all__ = ["FmuError", "FmuFile", "Instance", "Master", "load_fmu_file"]
+__all__ = ["FmuError", "FmuFile", "FmuLoadError", "Instance", "Master", "load_fmu_file"]

@@ -88,3 +88,19 @@ def test_real_ship_fmu_refuses_a_non_finite_input(private_cache) -> None:
         ok = m.run(1.0, 0.1)
         assert ok.complete, ok.error
         assert ok.timeseries["ShipDynamics.north"][-1] > 0.0
+
+
+def test_fmu_without_a_binary_for_this_platform_is_a_clear_error(toy_fmus, tmp_path) -> None:
+    import zipfile
+
+    from orchestrator.master import FmuLoadError
+
+    stripped = tmp_path / "ToyMass.fmu"
+    with zipfile.ZipFile(toy_fmus["ToyMass"]) as src, zipfile.ZipFile(stripped, "w") as dst:
+        for item in src.infolist():
+            if not item.filename.startswith("binaries/"):
+                dst.writestr(item, src.read(item))
+    with pytest.raises(FmuLoadError, match=r"no binary for this platform \(binaries/linux64"):
+        Master({"A": stripped})
+    with pytest.raises(FmuLoadError, match="does not exist"):
+        Master({"A": tmp_path / "nothing.fmu"})

@@ -53,6 +53,11 @@ from fmpy.fmi2 import (
 )
 
 from orchestrator.algorithms import CouplingAlgorithm, make_algorithm
+
+try:  # pin the installed pythonfmu before any FMU loads: see _pin_pythonfmu
+    import pythonfmu as _installed_pythonfmu  # noqa: F401
+except ImportError:  # pragma: no cover - only FMUs not made with pythonfmu then
+    _installed_pythonfmu = None
 from orchestrator.connections import Connection, ConnectionGraph, CouplingError, Port
 from orchestrator.results import COMPLETE, INCOMPLETE, RunResult, TimeSeries
 
@@ -84,6 +89,14 @@ class FmuError(RuntimeError):
         if self.messages:
             text += ": " + " | ".join(self.messages)
         super().__init__(text)
+
+
+# Why pythonfmu is imported above: a pythonfmu FMU ships a copy of the pythonfmu package in
+# its resources/ and its runtime puts that folder on sys.path. If the host has not imported
+# pythonfmu yet, every later "import pythonfmu" in the process gets the FMU's copy, which has
+# no resources/binaries; an FMU built afterwards in the same process (a sweep or a test that
+# rebuilds after a source change) then silently lacks binaries/ and poisons the build cache.
+# Importing the installed package first keeps sys.modules pointing at it.
 
 
 class FmuLoadError(ValueError):

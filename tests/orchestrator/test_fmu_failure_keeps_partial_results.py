@@ -104,3 +104,29 @@ def test_fmu_without_a_binary_for_this_platform_is_a_clear_error(toy_fmus, tmp_p
         Master({"A": stripped})
     with pytest.raises(FmuLoadError, match="does not exist"):
         Master({"A": tmp_path / "nothing.fmu"})
+
+
+def test_loading_an_fmu_does_not_swap_pythonfmu_for_its_bundled_copy(toy_fmus, tmp_path) -> None:
+    """Regression: a pythonfmu FMU puts its own copy of pythonfmu (without binaries) on
+    sys.path; if the host had not imported pythonfmu yet, FMUs built later in the same
+    process lacked binaries/ and poisoned the build cache. Fresh interpreter: load an FMU
+    through the master first, then build one; it must carry binaries/linux64."""
+    import subprocess
+    import sys
+    import zipfile
+
+    code = (
+        "import sys; sys.path.insert(0, '.')\n"
+        "from orchestrator.master import Master\n"
+        f"m = Master({{'A': r'{toy_fmus['ToyMass']}'}})\n"
+        "import pythonfmu; print(pythonfmu.__file__)\n"
+        "from tests.orchestrator.toy_build import build_toy_fmu\n"
+        "from pathlib import Path\n"
+        f"print(build_toy_fmu('toy_spring', Path(r'{tmp_path}')))\n"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=120
+    ).stdout.split()
+    assert "resources" not in out[0], out[0]
+    names = zipfile.ZipFile(out[1]).namelist()
+    assert "binaries/linux64/ToySpring.so" in names

@@ -1,0 +1,129 @@
+"""Sweep throughput: cases per second with 1 and 2 Dask worker processes, the speed-up, and the
+cost of one case through the FMI co-simulation versus the direct mode.
+
+    python benchmarks/sweep.py [--sweep examples/sweep_rock.toml] [--cases 16] [--direct]
+
+Throughput is measured in the steady state: a LocalCluster of N worker processes (one thread
+each) is started, every worker runs one warm-up case (FMU extraction, instantiation, imports),
+then the first ``--cases`` cases of the sweep are submitted at once and timed from submission
+to the last result. Cluster start-up is printed separately. The per-case cost is measured in
+this process (warm, master reused with reset) on the sweep's first case. The speed-up on a
+2-core machine is bounded by 2 and drops when other processes share the cores (the load
+average is printed for that reason).
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import os
+import statistics
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from orchestrator.sweep import Sweep, load_sweep  # noqa: E402
+from orchestrator.sweep_runner import _task, default_runner, execute_case  # noqa: E402
+
+
+def _tasks(sweep: Sweep, n: int, direct: bool) -> list[dict]:
+    return [
+        _task(sweep, case, sweep.scenario_data(case), 1, direct, None) for case in sweep.cases()[:n]
+    ]
+
+
+def throughput(sweep: Sweep, workers: int, n: int, direct: bool) -> tuple[float, float]:
+    """(cluster start-up [s], cases per second in the steady state)."""
+    from distributed import Client, LocalCluster, wait
+
+    t0 = time.perf_counter()
+    cluster = LocalCluster(
+        n_workers=workers,
+        processes=True,
+        threads_per_worker=1,
+        dashboard_address=None,
+        silence_logs=logging.ERROR,
+    )
+    client = Client(cluster)
+    startup = time.perf_counter() - t0
+    try:
+        tasks = _tasks(sweep, n, direct)
+        addresses = list(client.scheduler_info()["workers"])
+        warm = [
+            client.submit(
+                execute_case, tasks[0], workers=[a], pure=False, allow_other_workers=False
+            )
+            for a in addresses
+        ]
+        wait(warm)
+        t1 = time.perf_counter()
+        futures = client.map(execute_case, tasks, pure=False)
+        results = client.gather(futures)
+        elapsed = time.perf_counter() - t1
+    finally:
+        client.close()
+        cluster.close()
+    bad = [r["record"]["case_id"] for r in results if r["record"]["status"] != "complete"]
+    if bad:
+        print(f"  warning: cases not complete: {', '.join(bad)}")
+    return startup, n / elapsed
+
+
+def cost_per_case(sweep: Sweep, direct: bool, repeats: int) -> float:
+    """Median wall time [s] of the sweep's first case run in this process (warm)."""
+    scenario = sweep.scenario(sweep.cases()[0])
+    default_runner(scenario, direct=direct)  # warm-up: FMU load / imports
+    times = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        result = default_runner(scenario, direct=direct)
+        times.append(time.perf_counter() - t)
+        if not result.complete:
+            raise RuntimeError(f"case failed: {result.error}")
+    return statistics.median(times)
+
+
+def main() -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--sweep", type=Path, default=ROOT / "examples" / "sweep_rock.toml")
+    p.add_argument("--cases", type=int, default=16, help="cases per throughput measurement")
+    p.add_argument("--repeats", type=int, default=3, help="repeats of the per-case cost")
+    p.add_argument("--direct", action="store_true", help="throughput in direct mode (no FMI)")
+    args = p.parse_args()
+    sweep = load_sweep(args.sweep)
+    mode = "direct" if args.direct else "FMI"
+    print(f"sweep {args.sweep} ({sweep.n_cases} cases), {mode}, {os.cpu_count()} CPUs")
+    print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+
+    fmi = cost_per_case(sweep, False, args.repeats)
+    print(f"cost per case, FMI co-simulation : {fmi:.3f} s")
+    try:
+        direct = cost_per_case(sweep, True, args.repeats)
+    except Exception as error:  # direct mode not available in this build
+        print(f"cost per case, direct mode       : n/a ({type(error).__name__}: {error})")
+    else:
+        print(
+            f"cost per case, direct mode       : {direct:.3f} s  (FMI / direct = {fmi / direct:.2f})"
+        )
+    from orchestrator.run import close_masters
+
+    close_masters()
+
+    rates = {}
+    for workers in (1, 2):
+        startup, rate = throughput(sweep, workers, args.cases, args.direct)
+        rates[workers] = rate
+        print(
+            f"{workers} worker(s): {rate:.2f} cases/s over {args.cases} cases "
+            f"(cluster start-up {startup:.1f} s)"
+        )
+    print(f"speed-up 2 vs 1 workers: {rates[2] / rates[1]:.2f}")
+    print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

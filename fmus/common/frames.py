@@ -73,10 +73,19 @@ def body_point_to_earth(
 def point_velocity(
     linear_velocity: np.ndarray, angular_velocity: np.ndarray, point: np.ndarray
 ) -> np.ndarray:
-    """Velocity of a rigid-body material point: v + omega x r (all in the same frame)."""
-    return linear_velocity + np.cross(angular_velocity, point)
+    """Velocity of a rigid-body material point: v + omega x r (all in the same frame).
+
+    Written out in scalars: ``np.cross`` costs about 10 us per call on 3-vectors, which is
+    a third of a contact evaluation in the hot path.
+    """
+    vx, vy, vz = linear_velocity[0], linear_velocity[1], linear_velocity[2]
+    wx, wy, wz = angular_velocity[0], angular_velocity[1], angular_velocity[2]
+    rx, ry, rz = point[0], point[1], point[2]
+    return np.array((vx + wy * rz - wz * ry, vy + wz * rx - wx * rz, vz + wx * ry - wy * rx))
 
 
 def moment_about_origin(point: np.ndarray, force: np.ndarray) -> np.ndarray:
     """Moment about the frame origin of ``force`` applied at ``point``: r x F."""
-    return np.cross(point, force)
+    rx, ry, rz = point[0], point[1], point[2]
+    fx, fy, fz = force[0], force[1], force[2]
+    return np.array((ry * fz - rz * fy, rz * fx - rx * fz, rx * fy - ry * fx))

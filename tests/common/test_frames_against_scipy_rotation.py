@@ -40,3 +40,11 @@ def test_point_round_trip_and_point_velocity():
     np.testing.assert_allclose(back, p, atol=1e-12)
     v = frames.point_velocity(np.array([5.0, 0.0, 0.0]), np.array([0.0, 0.0, 0.1]), p)
     np.testing.assert_allclose(v, [5.0 - 0.1 * 5.0, 0.1 * 80.0, 0.0])
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.lists(st.floats(-100, 100), min_size=9, max_size=9))
+def test_scalar_cross_products_match_numpy_cross(x):
+    v, w, r = np.array(x[:3]), np.array(x[3:6]), np.array(x[6:])
+    np.testing.assert_allclose(frames.point_velocity(v, w, r), v + np.cross(w, r), atol=1e-9)
+    np.testing.assert_allclose(frames.moment_about_origin(r, w), np.cross(r, w), atol=1e-9)

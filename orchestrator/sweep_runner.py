@@ -57,6 +57,9 @@ SWEEP_FILE = "sweep.json"
 TABLE_CSV = "table.csv"
 TABLE_PARQUET = "table.parquet"
 
+#: the files a case folder drops with ``timeseries=False`` (summary-only sweeps)
+TIMESERIES = ("timeseries.csv", "units.json")
+
 COMPLETE = "complete"
 FAILED = "failed"
 INVALID = "invalid"
@@ -136,7 +139,7 @@ def execute_case(task: Mapping[str, Any]) -> dict[str, Any]:
         with tempfile.TemporaryDirectory(prefix="groundsim-case-") as tmp:
             write_results(tmp, result, plots=False, scenario=scenario)
             for p in sorted(Path(tmp).iterdir()):
-                if p.is_file():
+                if p.is_file() and (task.get("timeseries", True) or p.name not in TIMESERIES):
                     files[p.name] = p.read_bytes()
         record["summary"] = result.summary
         record["run_wall_time"] = float(result.wall_time)
@@ -425,9 +428,16 @@ class SweepOutcome:
 
 
 def _task(
-    sweep: Sweep, case: Case, data: dict[str, Any], attempt: int, direct: bool, runner: Any
+    sweep: Sweep,
+    case: Case,
+    data: dict[str, Any],
+    attempt: int,
+    direct: bool,
+    runner: Any,
+    timeseries: bool = True,
 ) -> dict[str, Any]:
     return {
+        "timeseries": timeseries,
         "case_id": case.case_id,
         "index": case.index,
         "inputs": case.inputs,
@@ -493,6 +503,7 @@ def run_sweep(
     progress: bool = False,
     runner: str | Runner | None = None,
     retry_failed: bool = True,
+    timeseries: bool = True,
 ) -> SweepOutcome:
     """Run (or resume) ``sweep`` into ``out_dir``; returns a ``SweepOutcome``.
 
@@ -501,7 +512,8 @@ def run_sweep(
     Dask scheduler (``tcp://host:8786``) to use instead. ``direct``: run the direct mode
     instead of the FMI co-simulation. ``runner``: ``"module:function"`` case runner
     ``(scenario, direct=...) -> RunResult`` (default ``orchestrator.run.run_scenario``).
-    ``retry_failed``: run recorded failures once more.
+    ``retry_failed``: run recorded failures once more. ``timeseries=False`` keeps only the
+    summary and run record of each case (no ``timeseries.csv``: about 200 kB less per case).
     """
     wall = time.perf_counter()
     if not isinstance(sweep, Sweep):
@@ -522,9 +534,11 @@ def run_sweep(
         bar = _Progress(len(todo), progress)
         try:
             if scheduler is None and workers == 0:
-                ran = _run_in_process(sweep, out, todo, direct, runner, bar)
+                ran = _run_in_process(sweep, out, todo, direct, runner, bar, timeseries)
             else:
-                ran = _run_dask(sweep, out, todo, direct, runner, bar, workers, scheduler)
+                ran = _run_dask(
+                    sweep, out, todo, direct, runner, bar, workers, scheduler, timeseries
+                )
         finally:
             bar.close()
             build_table(out)
@@ -575,13 +589,14 @@ def _run_in_process(
     direct: bool,
     runner: Any,
     bar: _Progress,
+    timeseries: bool = True,
 ) -> int:
     book = _Book(todo)
     ran = 0
     for case, data, _, _ in todo:
         attempt = 1
         while True:
-            outcome = execute_case(_task(sweep, case, data, attempt, direct, runner))
+            outcome = execute_case(_task(sweep, case, data, attempt, direct, runner, timeseries))
             ran += 1
             if not book.finish(out, outcome):
                 break
@@ -615,6 +630,7 @@ def _run_dask(
     bar: _Progress,
     workers: int | None,
     scheduler: str | None,
+    timeseries: bool = True,
 ) -> int:
     import dask
     from distributed import Client, LocalCluster, as_completed
@@ -646,7 +662,7 @@ def _run_dask(
             for case, data, _, _ in todo:
                 fut = client.submit(
                     execute_case,
-                    _task(sweep, case, data, 1, direct, runner),
+                    _task(sweep, case, data, 1, direct, runner, timeseries),
                     key=f"groundsim-{tag}-{case.case_id}-1",
                     pure=False,
                     priority=-case.index,
@@ -666,7 +682,7 @@ def _run_dask(
                 if book.finish(out, outcome):
                     nxt = client.submit(
                         execute_case,
-                        _task(sweep, case, data, attempt + 1, direct, runner),
+                        _task(sweep, case, data, attempt + 1, direct, runner, timeseries),
                         key=f"groundsim-{tag}-{case.case_id}-{attempt + 1}",
                         pure=False,
                         priority=-case.index,
@@ -708,6 +724,11 @@ def add_sweep_commands(subparsers: Any) -> None:
         help="do not rerun cases recorded as failed by an earlier run",
     )
     p.add_argument(
+        "--summary-only",
+        action="store_true",
+        help="keep each case's summary and run record but not its time series",
+    )
+    p.add_argument(
         "--runner",
         default=None,
         help="custom case runner 'package.module:function' (scenario, direct=...) -> RunResult",
@@ -737,6 +758,7 @@ def _cmd_sweep(args: Any) -> int:
             progress=True,
             runner=args.runner,
             retry_failed=not args.no_retry_failed,
+            timeseries=not args.summary_only,
         )
     except (SweepError, ScenarioError) as error:
         print(f"groundsim sweep: error: {error}", file=sys.stderr)

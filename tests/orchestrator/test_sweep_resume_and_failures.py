@@ -224,3 +224,13 @@ def test_case_folder_replacement_is_atomic(tmp_path) -> None:
     (tmp_path / "cases" / ".tmp-case_00001-12345678").mkdir()
     clean_partial(tmp_path)
     assert [p.name for p in (tmp_path / "cases").iterdir()] == ["case_00000"]
+
+
+def test_summary_only_sweep_keeps_the_table_and_drops_time_series(tmp_path) -> None:
+    path = write_sweep(tmp_path, SAMPLED)
+    run_sweep(path, tmp_path / "full", workers=0, runner=STUB)
+    run_sweep(path, tmp_path / "lean", workers=0, runner=STUB, timeseries=False)
+    lean = tmp_path / "lean"
+    assert (lean / "table.csv").read_bytes() == (tmp_path / "full" / "table.csv").read_bytes()
+    names = {p.name for p in (lean / "cases" / "case_00000").iterdir()}
+    assert names == {"case.json", "summary.json", "run.json"}

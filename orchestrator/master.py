@@ -245,7 +245,8 @@ class Instance:
     # --- hot path --------------------------------------------------------------------------
     def set_inputs(self) -> None:
         for setter, vrs, n, ptr, src, buf, signals in self.set_calls:
-            np.take(signals, src, out=buf)
+            if src is not None:
+                np.take(signals, src, out=buf)
             status = setter(self.component, vrs, n, ptr)
             if status > 1:
                 raise self.error("fmi2Set (inputs)", status)
@@ -275,6 +276,26 @@ class Instance:
 
     def free_state(self, state: Any) -> None:
         self._free_state(self.component, ctypes.byref(state))
+
+
+def _input_call(
+    setter: Any, pairs: list[tuple[int, int]], signals: np.ndarray, pointer_type: Any
+) -> tuple[Any, ...]:
+    """One batched set call for (value reference, source slot) pairs.
+
+    The pairs are sorted by source slot; when the slots are then consecutive (the ship's 12
+    pose/velocity outputs feeding the seabed), the call reads the signal buffer in place
+    (no gather); otherwise ``np.take`` gathers into a preallocated buffer first.
+    """
+    pairs = sorted(pairs, key=lambda p: p[1])
+    slots = np.array([slot for _, slot in pairs], dtype=np.intp)
+    vrs = _vr_array([vr for vr, _ in pairs])
+    n = len(pairs)
+    if n and np.array_equal(slots, np.arange(slots[0], slots[0] + n)):
+        view = signals[slots[0] : slots[0] + n]
+        return (setter, vrs, n, view.ctypes.data_as(pointer_type), None, view, signals)
+    buf = np.zeros(n, dtype=signals.dtype)
+    return (setter, vrs, n, buf.ctypes.data_as(pointer_type), slots, buf, signals)
 
 
 # --- the master ------------------------------------------------------------------------------
@@ -503,31 +524,11 @@ class Master:
                 next_slot += 1
             inst.set_calls = []
             if reals:
-                buf = np.zeros(len(reals))
-                inst.set_calls.append(
-                    (
-                        inst._set_real,
-                        _vr_array([vr for vr, _ in reals]),
-                        len(reals),
-                        buf.ctypes.data_as(dbl_p),
-                        np.array([s for _, s in reals], dtype=np.intp),
-                        buf,
-                        self.real_signals,
-                    )
-                )
+                inst.set_calls.append(_input_call(inst._set_real, reals, self.real_signals, dbl_p))
             for t in _INT_TYPES:
                 if ints[t]:
-                    buf = np.zeros(len(ints[t]), dtype=np.int32)
                     inst.set_calls.append(
-                        (
-                            inst._set_int[t],
-                            _vr_array([vr for vr, _ in ints[t]]),
-                            len(ints[t]),
-                            buf.ctypes.data_as(int_p),
-                            np.array([s for _, s in ints[t]], dtype=np.intp),
-                            buf,
-                            self.int_signals,
-                        )
+                        _input_call(inst._set_int[t], ints[t], self.int_signals, int_p)
                     )
 
     def coupling_values(self) -> tuple[np.ndarray, np.ndarray]:

@@ -188,6 +188,10 @@ def make_report(out_dir: Path | str, *, confidence: float = 0.95) -> Path:
     not_done = [r for r in rows if r["status"] != COMPLETE]
     counts = {s: sum(r["status"] == s for r in rows) for s in ("complete", "failed", "invalid")}
     missing = n_cases - len(rows)
+    from orchestrator.sweep_runner import read_records
+
+    versions = {r.get("code_version") for r in read_records(out).values() if r.get("attempts")}
+    versions.discard(None)
 
     hist = _histograms(done, out / "report_histograms.png")
     scatter = _scatter(done, inputs, out / "report_scatter.png")
@@ -199,6 +203,14 @@ def make_report(out_dir: Path | str, *, confidence: float = 0.95) -> Path:
         + (", ".join(f"`{k}`" for k in inputs) or "nothing"),
         f"- cases: {n_cases}; complete {counts['complete']}, failed {counts['failed']}, "
         f"invalid {counts['invalid']}, not run yet {missing}",
+    ]
+    if len(versions) > 1:
+        lines.append(
+            f"- **warning**: the cases were computed by {len(versions)} different versions of "
+            f"the physics code ({', '.join(sorted(versions))}): the sweep was resumed after a "
+            "code change; rerun it into a new folder for consistent results"
+        )
+    lines += [
         "",
         "## Inner-bottom breach",
         "",

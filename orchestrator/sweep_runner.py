@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import atexit
 import csv
+import functools
 import importlib
 import io
 import json
@@ -108,6 +109,18 @@ def resolve_runner(spec: str | Runner | None) -> Runner:
     return runner
 
 
+@functools.lru_cache(maxsize=1)
+def code_version() -> str:
+    """Hash of the physics sources (``orchestrator.fmu_build.source_hash``), once per process:
+    recorded with every case so a resumed sweep shows whether the code changed in between."""
+    try:
+        from orchestrator.fmu_build import source_hash
+
+        return source_hash()
+    except Exception:  # pragma: no cover - an installation without sources
+        return "unknown"
+
+
 def execute_case(task: Mapping[str, Any]) -> dict[str, Any]:
     """Run one case (in a worker process); returns ``{"record": ..., "files": {name: bytes}}``.
 
@@ -124,6 +137,7 @@ def execute_case(task: Mapping[str, Any]) -> dict[str, Any]:
         "inputs": task["inputs"],
         "attempt": task["attempt"],
         "worker": f"{socket.gethostname()}:{os.getpid()}",
+        "code_version": code_version(),
         "summary": None,
         "run_wall_time": None,
     }

@@ -65,5 +65,10 @@ high = 10.0
     assert "| `ship.initial_surge_velocity` | +1.00 |" in md
     for png in ("report_histograms.png", "report_scatter.png"):
         assert (out / png).stat().st_size > 10_000
+    assert "different versions" not in md
+    case = out / "cases" / "case_00007" / "case.json"  # as if resumed after a code change
+    case.write_text(case.read_text().replace('"code_version": "', '"code_version": "x'))
+    assert main(["report", str(out)]) == 0
+    assert "computed by 2 different versions" in (out / "report.md").read_text()
     assert main(["report", str(tmp_path)]) == 2  # not a sweep folder: one-line error
     assert "no sweep.json" in capsys.readouterr().err

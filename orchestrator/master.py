@@ -27,6 +27,7 @@ import ctypes
 import logging
 import math
 import shutil
+import sys
 import time as _time
 import weakref
 from collections.abc import Callable, Iterable, Mapping
@@ -165,8 +166,21 @@ def load_fmu_file(path: Path | str) -> FmuFile:
     return f
 
 
+_LIVE_MASTERS: weakref.WeakSet[Any] = weakref.WeakSet()
+
+
 @atexit.register
-def _remove_extracted() -> None:  # pragma: no cover - process exit
+def _shutdown() -> None:  # pragma: no cover - process exit
+    """Free every FMU instance while the interpreter is still whole, then the extracted files.
+
+    Freeing pythonfmu instances from ``__del__`` during interpreter finalisation (or after
+    their files are gone) corrupted the heap now and then at exit.
+    """
+    for master in list(_LIVE_MASTERS):
+        try:
+            master.close()
+        except Exception:
+            pass
     for f in _FILES.values():
         shutil.rmtree(f.unzip_dir, ignore_errors=True)
 
@@ -385,6 +399,7 @@ class Master:
         self._wire()
         for inst in self.instances.values():
             inst.instantiate()
+        _LIVE_MASTERS.add(self)
 
     # --- logging ---------------------------------------------------------------------------
     def _on_log(
@@ -798,6 +813,8 @@ class Master:
         self.close()
 
     def __del__(self) -> None:  # pragma: no cover - best effort
+        if sys.is_finalizing():
+            return  # _shutdown already freed the instances; never call FMUs this late
         try:
             self.close()
         except Exception:

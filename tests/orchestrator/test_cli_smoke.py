@@ -78,3 +78,36 @@ def test_run_real_models_short(tmp_path: Path, private_cache, capsys) -> None:
     assert summary["initial_kinetic_energy"] > 0
     assert "stopping distance" in capsys.readouterr().out
     assert any(private_cache.iterdir())  # built in the private cache, not ~/.cache
+
+
+def test_direct_flag_goes_to_the_direct_mode(tmp_path: Path, toy_fmus, monkeypatch) -> None:
+    """--direct calls orchestrator.direct.run_direct(scenario) (the lead's module; replaced
+    here by a stand-in returning a known series) and records mode "direct"."""
+    import sys
+    import types
+
+    import numpy as np
+
+    from orchestrator.results import TimeSeries
+
+    calls = []
+
+    def run_direct(scenario):
+        calls.append(scenario.title)
+        t = np.arange(3) * 0.5
+        return TimeSeries(t, {"A.x_a": t**2}, {"A.x_a": "m"})
+
+    fake = types.ModuleType("orchestrator.direct")
+    fake.run_direct = run_direct
+    monkeypatch.setitem(sys.modules, "orchestrator.direct", fake)
+    import orchestrator
+
+    monkeypatch.setattr(orchestrator, "direct", fake, raising=False)
+    scenario = tmp_path / "toy.toml"
+    scenario.write_text(toy_scenario_text(toy_fmus["ToyMass"], toy_fmus["ToySpring"]))
+    out = tmp_path / "out"
+    assert main(["run", str(scenario), "--out", str(out), "--direct", "--no-plots"]) == 0
+    assert calls == ["two masses and a spring"]
+    record = json.loads((out / "run.json").read_text())
+    assert record["mode"] == "direct" and record["status"] == "complete"
+    assert (out / "timeseries.csv").read_text().splitlines()[0] == "time,A.x_a"

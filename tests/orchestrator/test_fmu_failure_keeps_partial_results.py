@@ -130,3 +130,20 @@ def test_loading_an_fmu_does_not_swap_pythonfmu_for_its_bundled_copy(toy_fmus, t
     assert "resources" not in out[0], out[0]
     names = zipfile.ZipFile(out[1]).namelist()
     assert "binaries/linux64/ToySpring.so" in names
+
+
+def test_ctrl_c_keeps_the_rows(master: Master) -> None:
+    from orchestrator.algorithms import GaussSeidel
+
+    class Interrupted(GaussSeidel):
+        count = 0
+
+        def step(self, system, t, h):
+            if self.count == 20:
+                raise KeyboardInterrupt
+            self.count += 1
+            super().step(system, t, h)
+
+    r = master.run(1.0, 0.01, parameters=PARAMS, algorithm=Interrupted())
+    assert r.status == "incomplete" and "interrupted by the user at t = 0.2 s" in r.error
+    assert len(r.timeseries) == 21

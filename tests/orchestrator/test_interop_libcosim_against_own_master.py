@@ -1,8 +1,8 @@
 """The exported OSP system run in OSP libcosim (libcosimpy) against our own fmpy master.
 
 Reference case: the hard-grounding reference case of the validation README (section 3),
-shortened to 10 s of simulated time so the test stays fast (contact starts at about 4 s; by
-10 s the rock has torn about 25 m of bottom). Same FMUs, same macro step 0.02 s.
+shortened to 10 s of simulated time so the test stays fast (contact starts after about 4 s;
+by 10 s the rock has torn more than 10 m of bottom, checked below). Same FMUs, same macro step 0.02 s.
 
 - libcosim's fixed-step algorithm is Jacobi (every simulator steps on the previous
   communication point's inputs), so its summary must equal our Jacobi master's: tolerance

@@ -279,7 +279,8 @@ def system_spec(scenario: Any, fmus: Mapping[str, Path | str] | None = None) -> 
     paths = scenario_fmu_paths(scenario, fmus)
     files = {name: load_fmu_file(p) for name, p in paths.items()}
     ports: dict[str, list[Port]] = {name: f.ports(name) for name, f in files.items()}
-    graph = ConnectionGraph.default(ports)
+    default = getattr(scenario, "default_wiring", True)  # [connections] default = false
+    graph = ConnectionGraph.default(ports) if default else ConnectionGraph(ports)
     for c in scenario.remove_connections:
         graph.remove(c)
     for c in scenario.add_connections:

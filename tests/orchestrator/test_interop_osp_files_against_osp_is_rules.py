@@ -262,3 +262,13 @@ def test_time_tables_are_refused_with_the_input_named(fmus, tmp_path):
     data = {**REFERENCE, "controls": {"rudder_angle": [[0.0, 0.0], [1.0, 0.1]]}}
     with pytest.raises(InteropError, match="rudder_angle"):
         export_osp(parse_scenario(data), tmp_path, fmus=fmus)
+
+
+def test_explicit_wiring_is_exported_as_given(fmus):
+    """``[connections] default = false``: only the listed connections (here just one)."""
+    data = {
+        **REFERENCE,
+        "connections": {"default": False, "add": ["ShipDynamics.north -> Seabed.north"]},
+    }
+    system = system_spec(parse_scenario(data), fmus)
+    assert [str(c) for c in system.graph.connections] == ["ShipDynamics.north -> Seabed.north"]

@@ -4,8 +4,10 @@ Soil reaction = pore-water pressure (Darcy flow with Engelund's non-linear term,
 added-mass analogy) + effective stresses of a drained rupture (passive pressure on the sides,
 bearing capacity under the bottom with the 3-D reduction and the 0.03 B_max loading/unloading
 law) + Coulomb friction mu * normal pressure opposite the sliding velocity. Pedersen writes the
-model for an idealised V-bow (bottom + plane sides) and a bulb; here every hull panel whose
-centroid lies below the sea-bed surface carries a local normal pressure, so any hull shape works.
+model for an idealised V-bow (bottom + plane sides) and a bulb; here every hull panel reaching
+below the sea-bed surface carries a local normal pressure on its buried fraction w_i of the area
+(linear in the bed level between its corners, so the reaction is continuous in the pose), so
+any hull shape works.
 Derivations, assumptions and the source of every constant: docs/theory_soft_soil.md.
 
 Per buried panel i (centroid r_i, unit outward normal n_i, area A_i, body frame):
@@ -24,7 +26,8 @@ Per buried panel i (centroid r_i, unit outward normal n_i, area A_i, body frame)
   g_gamma (Pedersen eq. 14 per unit area), U_b the panel's depth below the bed normal to it
   and U_p its plastic offset (history); other panels e_s = gamma' d_p K_gamma (eq. 13), d_p the
   vertical depth, released over v_reg when the panel moves away from the soil;
-- force on the hull -(p_w + sigma) A n_i, friction -mu (p_w + sigma) A v_t/sqrt(|v_t|^2 + v_reg^2).
+- force on the hull -(p_w + sigma) w_i A_i n_i, friction
+  -mu (p_w + sigma) w_i A_i v_t/sqrt(|v_t|^2 + v_reg^2), v_t the tangential sliding velocity.
 
 The class is FMI-free; the Seabed FMU adapter and the orchestrator's direct mode both use it.
 """
@@ -55,6 +58,10 @@ GRAIN_SHAPES: dict[str, tuple[float, float]] = {
 #: a panel is "bottom" (bearing capacity) when its outward normal lies within this angle of the
 #: direction into the soil (normal to the sea bed); otherwise it is a "side" (passive pressure)
 BOTTOM_CONE_COS = math.cos(math.radians(45.0))
+
+#: critical-state friction angle of quartz sand (Bolton 1986, "The strength and dilatancy of
+#: sands", Geotechnique 36(1): phi_cv = 33 deg for quartz sands, 32 deg used for rounded grains)
+CRITICAL_STATE_FRICTION_ANGLE = math.radians(32.0)
 
 #: panels per cull block (a bounding box tested before any per-panel work)
 CULL_BLOCK = 24
@@ -163,12 +170,23 @@ SOIL_PARAMETERS: tuple[Variable, ...] = (
     ),
     parameter(
         "soil_pore_pressure_drive",
-        "hull_normal",
+        "drainage",
         "1",
-        "Soft sea bed: motion that drives the pore-water flow: 'hull_normal' = the normal velocity "
-        "of each buried hull panel (ploughing included), 'bed_normal' = only the penetration "
-        "rate normal to the sea-bed surface (sliding along the bed drives no flow)",
-        choices=("hull_normal", "bed_normal"),
+        "Soft sea bed: motion that drives the pore-water flow and its drainage length: "
+        "'drainage' = penetration normal to the bed over B_s/2 plus ploughing along the bed over "
+        "the local burial depth; 'hull_normal' = all normal motion of each panel over B_s/2; "
+        "'bed_normal' = only the penetration normal to the bed (no ploughing term)",
+        choices=("drainage", "hull_normal", "bed_normal"),
+    ),
+    parameter(
+        "soil_dilation_angle",
+        float("nan"),
+        "rad",
+        "Soft sea bed: dilation angle psi of the sand sheared by a ploughing bow ('drainage' "
+        "drive); NaN = (phi - 32 deg)/0.8 (Bolton 1986)",
+        minimum=0.0,
+        maximum=30.0 * _DEG,
+        auto=True,
     ),
     parameter(
         "soil_strip_length",
@@ -318,7 +336,12 @@ class SoftSeabed:
         self.mu = float(p["steel_soil_friction"])
         self.mobilisation = float(p["soil_mobilisation_fraction"])
         self.v_reg = float(p["soil_regularisation_velocity"])
-        self.pore_drive_bed_normal = p["soil_pore_pressure_drive"] == "bed_normal"
+        self.pore_drive = p["soil_pore_pressure_drive"]
+        psi = float(p["soil_dilation_angle"])
+        if math.isnan(psi):  # Bolton (1986): phi_peak = phi_cv + 0.8 psi, phi_cv = 32 deg
+            psi = max(phi - CRITICAL_STATE_FRICTION_ANGLE, 0.0) / 0.8
+        self.dilation_angle = psi
+        self.tan_dilation = math.tan(psi)
         self.rho_g = self.rho_w * GRAVITY
 
         # --- per-panel data, reordered by body-x strip (so strips are contiguous) ----------
@@ -426,6 +449,9 @@ class SoftSeabed:
         if bottom.any():
             width_bottom[bottom] = self._strip_extent(strips[bottom], y_lo[bottom], y_hi[bottom])
         tan_beta = np.sqrt(np.maximum(1.0 - cos_incl * cos_incl, 0.0)) / cos_incl
+        # burial depth of each strip (deepest corner, normal to the bed): the drainage path of
+        # pore water pushed ahead of a ploughing face to the free soil surface
+        burial = self._strip_max(strips, h_low * cos_incl)
         return {
             "idx": idx,
             "h_vert": np.maximum(h_vert, 0.0),
@@ -434,6 +460,7 @@ class SoftSeabed:
             "depth_normal": h_vert * cos_incl,
             "normals": n,
             "width": width,
+            "burial": burial,
             "width_bottom": width_bottom,
             "bottom": bottom,
             "into_soil": into_soil,
@@ -452,6 +479,14 @@ class SoftSeabed:
         counts = ends - starts
         extent = np.maximum.reduceat(hi, starts) - np.minimum.reduceat(lo, starts)
         return np.repeat(extent, counts)
+
+    @staticmethod
+    def _strip_max(strips: np.ndarray, values: np.ndarray) -> np.ndarray:
+        """Per panel: the largest ``values`` over the panels of its strip (strips sorted)."""
+        change = np.flatnonzero(strips[1:] != strips[:-1]) + 1
+        starts = np.concatenate((_ZERO_INDEX, change))
+        ends = np.concatenate((change, (strips.size,)))
+        return np.repeat(np.maximum.reduceat(values, starts), ends - starts)
 
     # --- reaction ----------------------------------------------------------------------
     def _reaction(
@@ -481,26 +516,38 @@ class SoftSeabed:
         az = wd + pd * ry - qd * rx + p * vy - q * vx
         v_n = vx * nx + vy * ny + vz * nz
 
-        # pore water (Pedersen eqs. 6, 9, 10); compressive only
-        if self.pore_drive_bed_normal:
-            # driven by the penetration normal to the bed only: U_b' = v . e, U_b'' = a . e,
-            # e = -n_bed (into the soil); on the circle p = kappa (B/2) cos(alpha), n . e
-            nb = geo["bed_normal_body"]
-            cos_a = geo["into_soil"]
-            ub_dot = -(vx * nb[:, 0] + vy * nb[:, 1] + vz * nb[:, 2])
-            ub_ddot = -(ax * nb[:, 0] + ay * nb[:, 1] + az * nb[:, 2])
+        # pore water (Pedersen eqs. 6, 9, 10); compressive only. Components of the motion
+        # into the soil normal to the bed (e = -n_bed): U_b' = v . e, U_b'' = a . e; on the
+        # circle the panel's share is (n . e) U_b' = cos(alpha) U_b'
+        nb = geo["bed_normal_body"]
+        cos_a = geo["into_soil"]
+        half_width = 0.5 * geo["width"]
+        ub_dot = -(vx * nb[:, 0] + vy * nb[:, 1] + vz * nb[:, 2])
+        ub_ddot = -(ax * nb[:, 0] + ay * nb[:, 1] + az * nb[:, 2])
+        drive = self.pore_drive
+        if drive == "bed_normal":
             inflow = np.maximum(ub_dot * cos_a, 0.0)  # local filter velocity into the skeleton
             drag = self.rho_g * (1.0 / self.permeability + self.nonlinear_factor * inflow)
             kappa = (self.pore_inertia * ub_ddot + drag * ub_dot) * cos_a
             kappa[cos_a <= 0.0] = 0.0
+            p_pore = half_width * kappa
         else:
-            # driven by the whole normal motion of the hull surface (no flow through the hull):
-            # p = (B/2) (rho_w (1+e)/e a_n + rho_w g/k_e v_n), equal to the above on the circle
             a_n = ax * nx + ay * ny + az * nz
             inflow = np.maximum(v_n, 0.0)
             drag = self.rho_g * (1.0 / self.permeability + self.nonlinear_factor * inflow)
-            kappa = self.pore_inertia * a_n + drag * v_n
-        p_pore = np.maximum((0.5 * geo["width"]) * kappa, 0.0)
+            if drive == "hull_normal":
+                # the whole normal motion of the hull surface, drainage length B_s/2
+                p_pore = half_width * (self.pore_inertia * a_n + drag * v_n)
+            else:  # "drainage": B_s/2 for the part normal to the bed (Pedersen), and for the
+                # part along the bed (ploughing: the soil moves with the hull, only the dilation
+                # of the sheared soil, tan(psi) per unit displacement, draws pore water) the
+                # strip's burial depth, the drainage path to the soil surface
+                vb, ab = ub_dot * cos_a, ub_ddot * cos_a
+                along = self.tan_dilation * np.minimum(geo["burial"], half_width)
+                p_pore = half_width * (self.pore_inertia * ab + drag * vb) + along * (
+                    self.pore_inertia * (a_n - ab) + drag * (v_n - vb)
+                )
+        p_pore = np.maximum(p_pore, 0.0)
 
         # drained rupture: bearing under bottom panels, passive pressure on the others
         bottom = geo["bottom"]

@@ -54,9 +54,9 @@ def closed_form(soil: SoftSeabed, velocity: float, acceleration: float) -> float
     return 0.5 * c_m * v_r * LENGTH * kappa
 
 
-@pytest.fixture(scope="module", params=["hull_normal", "bed_normal"])
+@pytest.fixture(scope="module", params=["drainage", "hull_normal", "bed_normal"])
 def soil128(request) -> SoftSeabed:
-    """Both pore-pressure drives reduce to Pedersen's eq. (9) on the circle."""
+    """All pore-pressure drives reduce to Pedersen's eq. (9) on the circle."""
     return SoftSeabed({**FLAT_BED, "soil_pore_pressure_drive": request.param}, cylinder(128))
 
 

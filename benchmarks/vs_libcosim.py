@@ -216,6 +216,8 @@ def main(argv: list[str] | None = None) -> int:
         if e_gs > e_l * 1.000001 + 1e-12:
             worse.append(key)
         print(f"  {key:<20}{r:14.6g}{e_gs:12.2e}{e_j:13.2e}{e_l:12.2e}")
+    same = max(abs(lib[k] - jac[k]) / max(abs(jac[k]), 1e-300) for k in KEYS)
+    print(f"  libcosim vs ours Jacobi (same scheme): largest relative difference {same:.1e}")
     if worse:
         print(f"  ours GS is less accurate than libcosim on: {', '.join(worse)}")
     else:

@@ -15,12 +15,14 @@ Per buried panel i (centroid r_i, unit outward normal n_i, area A_i, body frame)
 - velocity and acceleration of the panel, v_i = v + w x r_i, a_i = dv/dt + dw/dt x r_i +
   w x v_i; their components into the soil normal to the bed (e = -n_bed), U_b' = v_i . e,
   U_b'' = a_i . e, and the panel's normal velocity v_n = v_i . n_i;
-- pore pressure (Pedersen eqs. 6, 9, 10 with the local length B_s/2 of the strip's contact
-  width B_s; both forms are exact for his circular section), by default ("hull_normal") from
-  the panel's own normal motion (a_n = a_i . n_i),
-  p_w = max(0, B_s/2 (rho_w (1+e)/e a_n + rho_w g (1/k + b max(v_n, 0)) v_n)),
-  or ("bed_normal") from the penetration normal to the bed only, cos(alpha) = n_i . e > 0,
-  p_w = max(0, B_s/2 cos(alpha) (rho_w (1+e)/e U_b'' + rho_w g (1/k + b U_b' cos(alpha)) U_b'));
+- pore pressure (Pedersen eqs. 6, 9, 10), local length B_s/2 of the strip's contact width B_s
+  (exact for his circular section in every drive), compressive only. Default ("drainage"):
+  the part of the panel's normal motion due to penetration normal to the bed, (n_i . e) U_b',
+  drains over B_s/2; the rest (ploughing along the bed) draws pore water only through the
+  dilation of the sheared sand, tan(psi), over the strip's burial depth h_s:
+  p_w = max(0, B_s/2 (rho_w (1+e)/e a_b + D v_b) + tan(psi) h_s (rho_w (1+e)/e (a_n - a_b)
+  + D (v_n - v_b))), v_b = (n_i . e) U_b', a_b = (n_i . e) U_b'', D = rho_w g (1/k + b
+  max(v_n, 0)). "hull_normal": all of v_n over B_s/2; "bed_normal": only v_b over B_s/2;
 - drained rupture: bottom panels (outward normal within 45 deg of the into-soil direction)
   q = q_max * clip((U_b - U_p)/(delta B_max), 0, 1), q_max = 1/2 gamma' N_gamma B_bot s_gamma
   g_gamma (Pedersen eq. 14 per unit area), U_b the panel's depth below the bed normal to it

@@ -1,7 +1,7 @@
 """The exported OSP system run in OSP libcosim (libcosimpy) against our own fmpy master.
 
 Reference case: the hard-grounding reference case of the validation README (section 3),
-shortened to 10 s of simulated time so the test stays fast (contact starts after about 4 s;
+examples/rock_grounding.toml, shortened to 10 s of simulated time so the test stays fast (contact starts after about 4 s;
 by 10 s the rock has torn more than 10 m of bottom, checked below). Same FMUs, same macro step 0.02 s.
 
 - libcosim's fixed-step algorithm is Jacobi (every simulator steps on the previous
@@ -22,7 +22,7 @@ import pytest
 
 from orchestrator.osp import export_osp, libcosim_available, run_libcosim
 from orchestrator.run import run_scenario
-from orchestrator.scenario import parse_scenario
+from orchestrator.scenario import load_scenario
 from orchestrator.summary import summarize_timeseries
 
 pytestmark = pytest.mark.skipif(libcosim_available() is not None, reason=str(libcosim_available()))
@@ -30,14 +30,21 @@ pytestmark = pytest.mark.skipif(libcosim_available() is not None, reason=str(lib
 MODELS = ("ship_dynamics", "seabed", "bottom_structure")
 H = 0.02
 END = 10.0
-REFERENCE = {
-    "title": "hard grounding reference case (validation README section 3), 10 s",
-    "master": {"algorithm": "jacobi", "macro_step": H, "end_time": END},
-    "ship": {"initial_surge_velocity": 5.0},
-    "controls": {"rudder_angle": 0.0, "thrust_ratio": 1.0},
-    "seabed": {"seabed_type": "rock", "rock_north": 107.0, "rock_east": 5.0, "rock_depth": 9.5},
-    "structure": {"fmu": "BottomStructure"},
-}
+EXAMPLE = Path(__file__).parents[2] / "examples" / "rock_grounding.toml"
+
+
+def reference_scenario():
+    """examples/rock_grounding.toml, shortened, Jacobi, recorded every macro step."""
+    return load_scenario(EXAMPLE).with_values(
+        {
+            "master.end_time": END,
+            "master.macro_step": H,
+            "master.output_interval": H,
+            "master.algorithm": "jacobi",
+        }
+    )
+
+
 #: compared summary quantities and their absolute floors (rounding level of each)
 KEYS = {
     "stopping_distance": 1e-9,
@@ -59,7 +66,7 @@ def fmus(build_model_fmu) -> dict[str, Path]:
 
 @pytest.fixture(scope="module")
 def scenario():
-    return parse_scenario(REFERENCE)
+    return reference_scenario()
 
 
 @pytest.fixture(scope="module")

@@ -24,20 +24,20 @@ from orchestrator.osp import (
     osp_model_description_xml,
     system_spec,
 )
-from orchestrator.scenario import parse_scenario
+from orchestrator.scenario import load_scenario
 
 RULES = json.loads(
     (Path(__file__).parents[1] / "data" / "osp" / "osp_model_description_1_0.json").read_text()
 )
 MODELS = ("ship_dynamics", "seabed", "bottom_structure")
-REFERENCE = {
-    "title": "hard grounding reference case (validation README section 3), shortened",
-    "master": {"algorithm": "jacobi", "macro_step": 0.02, "end_time": 2.0},
-    "ship": {"initial_surge_velocity": 5.0},
-    "controls": {"rudder_angle": 0.0, "thrust_ratio": 1.0},
-    "seabed": {"seabed_type": "rock", "rock_north": 107.0, "rock_east": 5.0, "rock_depth": 9.5},
-    "structure": {"fmu": "BottomStructure"},
-}
+EXAMPLE = Path(__file__).parents[2] / "examples" / "rock_grounding.toml"
+
+
+def reference_scenario(**master):
+    """examples/rock_grounding.toml, shortened to 2 s (the files, not the run, matter)."""
+    values = {"master.end_time": 2.0, "master.output_interval": 0.02}
+    values.update({f"master.{k}": v for k, v in master.items()})
+    return load_scenario(EXAMPLE).with_values(values)
 
 
 @pytest.fixture(scope="module")
@@ -48,7 +48,7 @@ def fmus(build_model_fmu) -> dict[str, Path]:
 
 @pytest.fixture(scope="module")
 def exported(fmus, tmp_path_factory) -> Path:
-    scenario = parse_scenario(REFERENCE)
+    scenario = reference_scenario()
     return export_osp(scenario, tmp_path_factory.mktemp("osp"), fmus=fmus)
 
 
@@ -211,7 +211,7 @@ def test_the_rule_check_catches_broken_descriptions(fmus):
 
 
 def test_system_structure_is_the_system_our_master_runs(exported, fmus):
-    scenario = parse_scenario(REFERENCE)
+    scenario = reference_scenario()
     system = system_spec(scenario, fmus)
     root = ET.parse(exported).getroot()
     q = lambda t: f"{{{OSP_SYSTEM_NS}}}{t}"  # noqa: E731
@@ -253,22 +253,21 @@ def test_system_structure_is_the_system_our_master_runs(exported, fmus):
 
 
 def test_times_that_are_not_whole_nanoseconds_are_refused(fmus, tmp_path):
-    scenario = parse_scenario({**REFERENCE, "master": {"macro_step": 1.0 / 3.0, "end_time": 1.0}})
+    scenario = reference_scenario(macro_step=1.0 / 3.0, end_time=1.0, output_interval=1.0 / 3.0)
     with pytest.raises(InteropError, match="nanoseconds"):
         export_osp(scenario, tmp_path, fmus=fmus)
 
 
 def test_time_tables_are_refused_with_the_input_named(fmus, tmp_path):
-    data = {**REFERENCE, "controls": {"rudder_angle": [[0.0, 0.0], [1.0, 0.1]]}}
+    scenario = reference_scenario().with_values({"controls.rudder_angle": [[0.0, 0.0], [1.0, 0.1]]})
     with pytest.raises(InteropError, match="rudder_angle"):
-        export_osp(parse_scenario(data), tmp_path, fmus=fmus)
+        export_osp(scenario, tmp_path, fmus=fmus)
 
 
 def test_explicit_wiring_is_exported_as_given(fmus):
     """``[connections] default = false``: only the listed connections (here just one)."""
-    data = {
-        **REFERENCE,
-        "connections": {"default": False, "add": ["ShipDynamics.north -> Seabed.north"]},
-    }
-    system = system_spec(parse_scenario(data), fmus)
+    scenario = reference_scenario().with_values(
+        {"connections.default": False, "connections.add": ["ShipDynamics.north -> Seabed.north"]}
+    )
+    system = system_spec(scenario, fmus)
     assert [str(c) for c in system.graph.connections] == ["ShipDynamics.north -> Seabed.north"]

@@ -24,20 +24,27 @@ import pytest
 from orchestrator.osp import export_osp, libcosim_available, run_libcosim
 from orchestrator.results import TimeSeries
 from orchestrator.run import run_scenario
-from orchestrator.scenario import ScenarioError, load_scenario, parse_scenario
+from orchestrator.scenario import ScenarioError, load_scenario
 from orchestrator.ssp import InteropError, export_ssp, load_ssp, read_ssd, run_fmpy_ssp
 
 MODELS = ("ship_dynamics", "seabed", "bottom_structure")
 H = 0.02
 END = 6.0
-REFERENCE = {
-    "title": "hard grounding reference case (validation README section 3), 6 s",
-    "master": {"algorithm": "jacobi", "macro_step": H, "end_time": END},
-    "ship": {"initial_surge_velocity": 5.0},
-    "controls": {"rudder_angle": 0.0, "thrust_ratio": 1.0},
-    "seabed": {"seabed_type": "rock", "rock_north": 107.0, "rock_east": 5.0, "rock_depth": 9.5},
-    "structure": {"fmu": "BottomStructure"},
-}
+EXAMPLE = Path(__file__).parents[2] / "examples" / "rock_grounding.toml"
+
+
+def reference_scenario():
+    """examples/rock_grounding.toml, shortened, Jacobi, recorded every macro step."""
+    return load_scenario(EXAMPLE).with_values(
+        {
+            "master.end_time": END,
+            "master.macro_step": H,
+            "master.output_interval": H,
+            "master.algorithm": "jacobi",
+        }
+    )
+
+
 needs_libcosim = pytest.mark.skipif(
     libcosim_available() is not None, reason=str(libcosim_available())
 )
@@ -50,7 +57,7 @@ def fmus(build_model_fmu) -> dict[str, Path]:
 
 @pytest.fixture(scope="module")
 def scenario():
-    return parse_scenario(REFERENCE)
+    return reference_scenario()
 
 
 @pytest.fixture(scope="module")
@@ -106,9 +113,9 @@ def test_ssp_read_back_runs_bit_identical_in_our_master(archive, own):
     assert_same_series(own, result.timeseries, rtol=0.0)
 
 
-def test_groundsim_run_accepts_an_ssp_file(archive):
+def test_groundsim_run_accepts_an_ssp_file(archive, scenario):
     """``load_scenario`` (behind ``groundsim run``) dispatches on the .ssp suffix."""
-    assert load_scenario(archive).title == REFERENCE["title"]
+    assert load_scenario(archive).title == scenario.title
 
 
 def test_fmpy_ssp_runner_reproduces_our_jacobi_master(archive, own):

@@ -108,3 +108,24 @@ def test_engelund_permeability_and_nonlinear_factor_formulas(soil128):
     assert soil128.nonlinear_factor == pytest.approx(2.8 * (1 + e) ** 2 / e**3 / (GRAVITY * d))
     # Darcy permeability of a fine-to-medium sand: 1e-4 .. 1e-3 m/s (e.g. Das, Table 5.2)
     assert 1.0e-4 < soil128.permeability < 1.0e-3
+
+
+def test_ploughing_face_of_a_box_carries_the_dilatancy_drainage_pressure():
+    """Default 'drainage' drive, a box sliding forward at depth d on a flat bed: only the
+    vertical front face moves into the soil (v_n = U, no bed-normal share), so the pore force
+    is -tan(psi) d rho_w g (1/k + b U) U * (B d), with psi = (phi - 32 deg)/0.8 (Bolton)."""
+    box = trimesh.creation.box(extents=(10.0, 2.0, 3.0))  # keel at z = 1.5
+    box = box.subdivide().subdivide().subdivide()  # 0.375 m rows on the end faces
+    soil = SoftSeabed(FLAT_BED, HullMesh(box.vertices, box.faces, "box"))
+    depth, speed, breadth = 0.375, 0.8, 2.0
+    pose = rotation_body_to_earth(0.0, 0.0, 0.0), np.array([0.0, 0.0, BED_DEPTH + depth - 1.5])
+    nu = np.array([speed, 0.0, 0.0, 0.0, 0.0, 0.0])
+    force = soil.components(*pose, nu, np.zeros(6))["pore"]
+    phi = soil.parameters["soil_friction_angle"]
+    tan_psi = math.tan((phi - math.radians(32.0)) / 0.8)
+    rho = soil.parameters["soil_pore_water_density"]
+    pressure = (
+        tan_psi * depth * rho * GRAVITY * (1 / soil.permeability + soil.nonlinear_factor * speed)
+    )
+    assert force[0] == pytest.approx(-pressure * speed * breadth * depth, rel=1e-9)
+    assert abs(force[1]) + abs(force[2]) < 1e-9 * abs(force[0])

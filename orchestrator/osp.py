@@ -475,6 +475,11 @@ def run_libcosim(
     h = float(step_size if step_size is not None else file_step or 0.0)
     if not end > 0 or not h > 0:
         raise InteropError(f"{p}: give end_time and step size (the file does not say them)")
+    if not is_ssp and step_size is not None and file_step and abs(step_size - file_step) > 1e-12:
+        raise InteropError(
+            f"{p}: step_size {step_size:g} s differs from the file's BaseStepSize "
+            f"{file_step:g} s, which libcosim uses; export with the step you want"
+        )
     h_ns, end_ns = exact_ns(h, "step size"), exact_ns(end, "end_time")
     n_steps = end_ns // h_ns
     if n_steps * h_ns != end_ns:
@@ -517,8 +522,13 @@ def run_libcosim(
     status, error, rows = COMPLETE, None, 1
     for row in range(1, n_rows):
         if not ex.step(every):
+            from libcosimpy._internal import get_last_error_message
+
             status = INCOMPLETE
-            error = f"libcosim step failed at t = {(row - 1) * every * h:g} s"
+            error = (
+                f"libcosim step failed after t = {(row - 1) * every * h:g} s: "
+                f"{get_last_error_message()}"
+            )
             break
         for idx, refs in bools.items():
             vals = last.last_boolean_values(idx, [r for r, _ in refs])

@@ -116,3 +116,32 @@ def test_libcosim_differs_from_gauss_seidel_by_the_predicted_coupling_error(
         e_j = 2.0 * abs(j_h[key] - j_h2[key])
         diff = abs(libcosim_summary[key] - gs_h[key])
         assert diff <= 2.0 * (e_gs + e_j) + floor, (key, diff, e_gs, e_j)
+
+
+def toy_scenario(toy_fmus, tmp_path, **values):
+    from tests.orchestrator.conftest import toy_scenario_text
+
+    path = tmp_path / "toys.toml"
+    text = toy_scenario_text(toy_fmus["ToyMass"], toy_fmus["ToySpring"], output_interval=0.01)
+    path.write_text(text)
+    return load_scenario(path).with_values({"master.algorithm": "jacobi", **values})
+
+
+def test_toy_system_in_libcosim_equals_our_jacobi_master_step_by_step(toy_fmus, tmp_path):
+    """Two masses and a spring (foreign FMUs, exact per-step integration): libcosim and our
+    Jacobi master exchange the same values at the same points, so every row after the
+    initial one agrees to rounding (the initial row differs as explained in the SSP tests)."""
+    scenario = toy_scenario(toy_fmus, tmp_path)
+    ours_ts = run_scenario(scenario, plots=False).timeseries
+    lib = run_libcosim(export_osp(scenario, tmp_path / "osp")).timeseries
+    assert len(lib) == len(ours_ts) == 201
+    for name in ours_ts.names:
+        assert abs(lib[name][1:] - ours_ts[name][1:]).max() <= 1e-12, name
+
+
+def test_an_fmu_failure_in_libcosim_ends_the_run_incomplete_with_rows_kept(toy_fmus, tmp_path):
+    scenario = toy_scenario(toy_fmus, tmp_path, **{"fmu[1].fail_time": 0.5})
+    result = run_libcosim(export_osp(scenario, tmp_path / "osp"))
+    assert not result.complete
+    assert "B" in result.error and "0.5" in result.error
+    assert result.timeseries.time[-1] == pytest.approx(0.5)

@@ -445,7 +445,12 @@ class SoftSeabed:
         )
         strips = self.strip[idx]
         y_lo, y_hi = self.y_lo[idx], self.y_hi[idx]
-        width = self._strip_extent(strips, y_lo, y_hi)
+        change = np.flatnonzero(strips[1:] != strips[:-1]) + 1
+        starts = np.concatenate((_ZERO_INDEX, change))
+        counts = np.concatenate((change, (strips.size,))) - starts
+        width = np.repeat(
+            np.maximum.reduceat(y_hi, starts) - np.minimum.reduceat(y_lo, starts), counts
+        )
         bottom = into_soil >= BOTTOM_CONE_COS
         width_bottom = np.zeros(idx.size)
         if bottom.any():
@@ -453,7 +458,7 @@ class SoftSeabed:
         tan_beta = np.sqrt(np.maximum(1.0 - cos_incl * cos_incl, 0.0)) / cos_incl
         # burial depth of each strip (deepest corner, normal to the bed): the drainage path of
         # pore water pushed ahead of a ploughing face to the free soil surface
-        burial = self._strip_max(strips, h_low * cos_incl)
+        burial = np.repeat(np.maximum.reduceat(h_low * cos_incl, starts), counts)
         return {
             "idx": idx,
             "h_vert": np.maximum(h_vert, 0.0),
@@ -481,14 +486,6 @@ class SoftSeabed:
         counts = ends - starts
         extent = np.maximum.reduceat(hi, starts) - np.minimum.reduceat(lo, starts)
         return np.repeat(extent, counts)
-
-    @staticmethod
-    def _strip_max(strips: np.ndarray, values: np.ndarray) -> np.ndarray:
-        """Per panel: the largest ``values`` over the panels of its strip (strips sorted)."""
-        change = np.flatnonzero(strips[1:] != strips[:-1]) + 1
-        starts = np.concatenate((_ZERO_INDEX, change))
-        ends = np.concatenate((change, (strips.size,)))
-        return np.repeat(np.maximum.reduceat(values, starts), ends - starts)
 
     # --- reaction ----------------------------------------------------------------------
     def _reaction(

@@ -12,10 +12,15 @@ is a new subclass of ``CouplingAlgorithm`` registered in ``ALGORITHMS``.
   outputs are read. First order in h, parallel in principle, usually a larger error.
 - ``IterativeGaussSeidel``: saves every FMU's state at t, runs a Gauss-Seidel sweep, and while
   the coupling signals (every connected output) changed more than ``atol + rtol*|value|``
-  between two sweeps, rolls all FMUs back to t and sweeps again; the first instance then sees
-  the others' outputs at t + h from the previous sweep (a fixed-point iteration of the
-  implicit coupling). Stops at ``max_iterations`` sweeps (the step is then counted in
-  ``stats()['unconverged_steps']``). States are freed every step.
+  between two sweeps, rolls all FMUs back to t and sweeps again. From the second sweep on, an
+  FMU that integrates its inputs over the step (no output depends directly on an input, as
+  its modelDescription declares: the ship) holds the mean of its sources' values at t and
+  their newest values at t + h (``input_rule="trapezoidal"``, the default: the converged step
+  is the trapezoidal rule in the coupling, second order in h); FMUs with direct feedthrough
+  take the newest values, which belong to t + h. ``input_rule="end"`` holds the newest values
+  for every FMU (the implicit-Euler fixed point, first order). Stops at ``max_iterations``
+  sweeps (the step is then counted in ``stats()['unconverged_steps']``). States are freed
+  every step.
 """
 
 from __future__ import annotations
@@ -24,6 +29,15 @@ from abc import ABC, abstractmethod
 from typing import Any
 
 import numpy as np
+
+
+def integrates_inputs(instance: Any) -> bool:
+    """Whether no output of ``instance`` depends directly on an input (its modelDescription
+    lists ``dependencies=""`` for every output): it integrates its inputs over a step."""
+    outputs = instance.file.model_description.outputs
+    return bool(outputs) and all(
+        u.dependencies is not None and len(u.dependencies) == 0 for u in outputs
+    )
 
 
 class CouplingAlgorithm(ABC):
@@ -72,7 +86,19 @@ class IterativeGaussSeidel(CouplingAlgorithm):
     name = "iterative-gauss-seidel"
     needs_fmu_state = True
 
-    def __init__(self, rtol: float = 1e-6, atol: float = 1e-9, max_iterations: int = 10) -> None:
+    def __init__(
+        self,
+        rtol: float = 1e-6,
+        atol: float = 1e-9,
+        max_iterations: int = 10,
+        input_rule: str = "trapezoidal",
+    ) -> None:
+        if input_rule not in ("trapezoidal", "end"):
+            raise ValueError(
+                f"input_rule = {input_rule!r} is invalid: allowed 'trapezoidal' or 'end'"
+            )
+        self.input_rule = input_rule
+        self._integrating: tuple[bool, ...] | None = None
         if not rtol >= 0.0 or not atol >= 0.0 or rtol + atol <= 0.0:
             raise ValueError(
                 f"iteration tolerances rtol = {rtol!r}, atol = {atol!r} are invalid: "
@@ -93,9 +119,17 @@ class IterativeGaussSeidel(CouplingAlgorithm):
         self.unconverged = 0
         self.worst_iterations = 0
 
+    def _integrates(self, system: Any) -> tuple[bool, ...]:
+        if self._integrating is None or len(self._integrating) != len(system.order):
+            rule = self.input_rule == "trapezoidal"
+            self._integrating = tuple(rule and integrates_inputs(i) for i in system.order)
+        return self._integrating
+
     def step(self, system: Any, t: float, h: float) -> None:
         order = system.order
+        integrating = self._integrates(system)
         states: list[Any] = []
+        start = system.real_signals.copy() if any(integrating) else None
         try:
             for inst in order:
                 states.append(inst.get_state())
@@ -106,8 +140,18 @@ class IterativeGaussSeidel(CouplingAlgorithm):
                 if k:
                     for inst, state in zip(order, states):
                         inst.set_state(state)
-                for inst in order:
-                    inst.set_inputs()
+                for inst, mean_inputs in zip(order, integrating):
+                    if k and mean_inputs:
+                        # the inputs are gathered from the signal buffer in place: blend it
+                        # to the mean of t and t + h for this FMU only, then put it back
+                        signals = system.real_signals
+                        newest = signals.copy()
+                        signals += start
+                        signals *= 0.5
+                        inst.set_inputs()
+                        signals[:] = newest
+                    else:
+                        inst.set_inputs()
                     inst.do_step(t, h, False)
                     inst.get_outputs()
                 k += 1
@@ -131,6 +175,7 @@ class IterativeGaussSeidel(CouplingAlgorithm):
 
     def stats(self) -> dict[str, Any]:
         return {
+            "input_rule": self.input_rule,
             "iterations_mean": self.iterations / self.steps if self.steps else 0.0,
             "iterations_max": self.worst_iterations,
             "unconverged_steps": self.unconverged,

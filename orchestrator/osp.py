@@ -335,8 +335,71 @@ def format_value(type_: str, value: Any) -> str:
     return str(int(value)) if type_ in ("Integer", "Enumeration") else str(value)
 
 
-def osp_system_structure_xml(system: SystemSpec, sources: Mapping[str, str]) -> str:
-    """The OspSystemStructure.xml text; ``sources``: instance -> FMU file name (relative)."""
+def _group_pairs(a: VariableGroup, b: VariableGroup) -> list[tuple[str, str]] | None:
+    """Variables of two groups of one kind paired by position (libcosim's rule), or None."""
+    if a.kind != b.kind or len(a.variables) != len(b.variables):
+        return None
+    if len(a.children) != len(b.children):
+        return None
+    pairs = [(x, y) for (x, _), (y, _) in zip(a.variables, b.variables)]
+    for ca, cb in zip(a.children, b.children):
+        sub = _group_pairs(ca, cb)
+        if sub is None:
+            return None
+        pairs += sub
+    return pairs
+
+
+def group_connections(system: SystemSpec) -> tuple[list[tuple[str, str, str, str]], list[Any]]:
+    """The graph's connections as OSP VariableGroupConnections where whole groups connect.
+
+    Two typed groups of one kind in two instances connect as a group when every pair of
+    their variables (paired by position, ports through their Force/Velocity parts) is a
+    connection of the graph, in either direction: the seabed's ``soil_linear_port`` to the
+    ship's ``external_linear_port``, ``position`` to ``position``, ... Top-level groups and
+    the groups nested in ports are candidates (libcosim finds both by name). Returns
+    ``([(instance_a, group_a, instance_b, group_b), ...], connections left over)``.
+    """
+    groups: dict[str, list[VariableGroup]] = {}
+    for inst in system.instances:
+        top = variable_groups(load_fmu_file(system.fmus[inst]).model_description)
+        flat = [g for g in top if g.kind != "Generic"]
+        flat += [c for g in top for c in g.children]
+        groups[inst] = flat
+    edges = {}
+    for c in system.graph.connections:
+        edges[(c.source_instance, c.source_name, c.target_instance, c.target_name)] = c
+    used: set[Any] = set()
+    found = []
+    names = system.instances
+    for i, a in enumerate(names):
+        for b in names[i + 1 :]:
+            for ga in groups[a]:
+                for gb in groups[b]:
+                    pairs = _group_pairs(ga, gb)
+                    if not pairs:
+                        continue
+                    matched = []
+                    for x, y in pairs:
+                        c = edges.get((a, x, b, y)) or edges.get((b, y, a, x))
+                        if c is None or c in used:
+                            break
+                        matched.append(c)
+                    else:
+                        used.update(matched)
+                        found.append((a, ga.name, b, gb.name))
+    return found, [c for c in system.graph.connections if c not in used]
+
+
+def osp_system_structure_xml(
+    system: SystemSpec, sources: Mapping[str, str], *, groups: bool = False
+) -> str:
+    """The OspSystemStructure.xml text; ``sources``: instance -> FMU file name (relative).
+
+    ``groups=True`` writes whole connected variable groups as VariableGroupConnections
+    (``group_connections``) and the rest as VariableConnections; libcosim expands them to
+    the same connections, so the system is the same either way.
+    """
     exact_ns(system.macro_step, "macro_step")
     exact_ns(system.end_time, "end_time")
     q = lambda tag: f"{{{OSP_SYSTEM_NS}}}{tag}"  # noqa: E731
@@ -355,9 +418,13 @@ def osp_system_structure_xml(system: SystemSpec, sources: Mapping[str, str]) -> 
                 iv = ET.SubElement(ivs, q("InitialValue"), variable=name)
                 tag = "Integer" if type_ == "Enumeration" else type_
                 ET.SubElement(iv, q(tag), value=format_value(type_, value))
-    conns = system.graph.connections
-    if conns:
+    grouped, conns = group_connections(system) if groups else ([], system.graph.connections)
+    if conns or grouped:
         el = ET.SubElement(root, q("Connections"))
+        for a, ga, b, gb in grouped:
+            vg = ET.SubElement(el, q("VariableGroupConnection"))
+            ET.SubElement(vg, q("VariableGroup"), simulator=a, name=ga)
+            ET.SubElement(vg, q("VariableGroup"), simulator=b, name=gb)
         for c in conns:
             vc = ET.SubElement(el, q("VariableConnection"))
             ET.SubElement(vc, q("Variable"), simulator=c.source_instance, name=c.source_name)
@@ -366,9 +433,16 @@ def osp_system_structure_xml(system: SystemSpec, sources: Mapping[str, str]) -> 
 
 
 def export_osp(
-    scenario: Any, out_dir: Path | str, fmus: Mapping[str, Path | str] | None = None
+    scenario: Any,
+    out_dir: Path | str,
+    fmus: Mapping[str, Path | str] | None = None,
+    *,
+    groups: bool = False,
 ) -> Path:
     """Write the OSP folder of ``scenario`` (a ``Scenario`` or a TOML path) into ``out_dir``.
+
+    ``groups=True``: connect whole variable groups with VariableGroupConnections where they
+    match (same system; see ``group_connections``).
 
     Returns the path of ``OspSystemStructure.xml``. Existing files of the same names are
     replaced; nothing else in ``out_dir`` is touched.
@@ -394,7 +468,7 @@ def export_osp(
         )
         written.add(name)
     target = out / OSP_SYSTEM_FILE
-    target.write_text(osp_system_structure_xml(system, sources), encoding="utf-8")
+    target.write_text(osp_system_structure_xml(system, sources, groups=groups), encoding="utf-8")
     return target
 
 
@@ -584,6 +658,12 @@ def add_interop_commands(subparsers: Any) -> None:
     )
     p.add_argument("scenario", type=Path, help="scenario file (TOML or .ssp)")
     p.add_argument("dir", type=Path, help="output folder (created)")
+    p.add_argument(
+        "--group-connections",
+        action="store_true",
+        help="connect whole variable groups (mechanical ports, positions) as "
+        "VariableGroupConnections where they match",
+    )
     p.set_defaults(func=_cmd_export_osp)
     s = subparsers.add_parser(
         "export-ssp",
@@ -600,7 +680,7 @@ def _cmd_export_osp(args: Any) -> int:
     import sys
 
     try:
-        path = export_osp(args.scenario, args.dir)
+        path = export_osp(args.scenario, args.dir, groups=args.group_connections)
     except InteropError as error:
         print(f"groundsim: error: {error}", file=sys.stderr)
         return 2

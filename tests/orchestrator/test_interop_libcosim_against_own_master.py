@@ -90,6 +90,17 @@ def ours(scenario, fmus, algorithm, h):
     return result.summary
 
 
+def test_group_connections_run_the_same_system_in_libcosim(scenario, fmus, tmp_path):
+    """OSP VariableGroupConnections (mechanical ports, positions) instead of single ones:
+    libcosim must build the same system, so the time series are identical."""
+    short = scenario.with_values({"master.end_time": 6.0})
+    plain = run_libcosim(export_osp(short, tmp_path / "plain", fmus=fmus)).timeseries
+    grouped = run_libcosim(export_osp(short, tmp_path / "groups", fmus=fmus, groups=True))
+    assert grouped.complete, grouped.error
+    for name in plain.names:
+        assert (grouped.timeseries[name] == plain[name]).all(), name
+
+
 def test_contact_happens_in_the_shortened_case(libcosim_summary):
     assert libcosim_summary["damage_length"] > 10.0
     assert libcosim_summary["max_penetration"] > 0.5

@@ -271,3 +271,37 @@ def test_explicit_wiring_is_exported_as_given(fmus):
     )
     system = system_spec(scenario, fmus)
     assert [str(c) for c in system.graph.connections] == ["ShipDynamics.north -> Seabed.north"]
+
+
+def test_group_connections_expand_to_exactly_the_graph(fmus, tmp_path):
+    """With ``groups=True`` whole groups connect; expanded the way libcosim does it (group
+    found by name at top level or inside a port, variables paired by position, direction by
+    causality) they must give exactly the connection graph of the plain export."""
+    scenario = reference_scenario()
+    config = export_osp(scenario, tmp_path, fmus=fmus, groups=True)
+    root = ET.parse(config).getroot()
+    q = lambda t: f"{{{OSP_SYSTEM_NS}}}{t}"  # noqa: E731
+    ns = RULES["namespace"]
+    sources = {s.get("name"): s.get("source") for s in root.find(q("Simulators"))}
+
+    def group_variables(instance, name):
+        md = read_model_description(str(tmp_path / sources[instance]))
+        doc = ET.parse(tmp_path / f"{md.modelName}_OspModelDescription.xml").getroot()
+        (group,) = [g for g in doc.iter() if g.get("name") == name and g.tag != f"{{{ns}}}Unit"]
+        causality = {v.name: v.causality for v in md.modelVariables}
+        refs = [v.get("ref") for v in group.iter(f"{{{ns}}}Variable")]
+        return [(r, causality[r]) for r in refs]
+
+    expanded = set()
+    conns = root.find(q("Connections"))
+    for gc in conns.iter(q("VariableGroupConnection")):
+        (a, ga), (b, gb) = [(v.get("simulator"), v.get("name")) for v in gc]
+        for (x, cx), (y, cy) in zip(group_variables(a, ga), group_variables(b, gb), strict=True):
+            assert {cx, cy} == {"input", "output"}, (a, x, b, y)
+            expanded.add(f"{a}.{x} -> {b}.{y}" if cx == "output" else f"{b}.{y} -> {a}.{x}")
+    for vc in conns.iter(q("VariableConnection")):
+        src, dst = (f"{v.get('simulator')}.{v.get('name')}" for v in vc)
+        expanded.add(f"{src} -> {dst}")
+    graph = {str(c) for c in system_spec(scenario, fmus).graph.connections}
+    assert expanded == graph
+    assert len(list(conns.iter(q("VariableGroupConnection")))) >= 5

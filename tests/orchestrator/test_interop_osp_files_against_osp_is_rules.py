@@ -11,6 +11,7 @@ OspSystemStructure.xml against its schema when it loads it (test_interop_libcosi
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 from xml.etree import ElementTree as ET
 
@@ -305,3 +306,22 @@ def test_group_connections_expand_to_exactly_the_graph(fmus, tmp_path):
     graph = {str(c) for c in system_spec(scenario, fmus).graph.connections}
     assert expanded == graph
     assert len(list(conns.iter(q("VariableGroupConnection")))) >= 5
+
+
+XSD_DIR = os.environ.get("GROUNDSIM_OSP_XSD_DIR")
+
+
+@pytest.mark.skipif(
+    not XSD_DIR,
+    reason="the official OSP-IS XSD is not shipped (the project copies no fetched files); set "
+    "GROUNDSIM_OSP_XSD_DIR to a folder with OspModelDescription-1.0.0.xsd and fmi2Unit.xsd "
+    "(open-simulation-platform/osp-validator) to validate against it",
+)
+def test_every_osp_model_description_validates_against_the_official_xsd(exported, fmus):
+    from lxml import etree
+
+    schema = etree.XMLSchema(etree.parse(str(Path(XSD_DIR) / "OspModelDescription-1.0.0.xsd")))
+    for fmu in fmus.values():
+        name = read_model_description(str(fmu)).modelName
+        doc = etree.parse(str(exported.parent / f"{name}_OspModelDescription.xml"))
+        assert schema.validate(doc), (name, [str(e) for e in schema.error_log])

@@ -668,7 +668,12 @@ def _run_dask(
             )
             client = Client(cluster)
         else:
-            client = Client(scheduler, timeout="30s")
+            try:
+                client = Client(scheduler, timeout="30s")
+            except (OSError, TimeoutError, ValueError) as error:
+                raise SweepError(
+                    f"cannot connect to the Dask scheduler at {scheduler!r}: {error}"
+                ) from None
         ran = 0
         try:
             futures: dict[str, tuple[Case, dict[str, Any], int]] = {}
@@ -761,6 +766,12 @@ def add_sweep_commands(subparsers: Any) -> None:
 
 def _cmd_sweep(args: Any) -> int:
     from orchestrator.scenario import ScenarioError
+
+    if logging.getLogger().getEffectiveLevel() > logging.DEBUG:  # quiet unless groundsim -v
+        import distributed  # noqa: F401  (its import configures its loggers: then override)
+
+        for name in ("distributed", "distributed.scheduler", "distributed.nanny"):
+            logging.getLogger(name).setLevel(logging.ERROR)
 
     try:
         outcome = run_sweep(

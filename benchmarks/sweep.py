@@ -8,8 +8,8 @@ each) is started, every worker runs one warm-up case (FMU extraction, instantiat
 then the first ``--cases`` cases of the sweep are submitted at once and timed from submission
 to the last result. Cluster start-up is printed separately. The per-case cost is measured in
 this process (warm, master reused with reset) on the sweep's first case. The speed-up on a
-2-core machine is bounded by 2 and drops when other processes share the cores (the load
-average is printed for that reason).
+2-core machine is bounded by 2 and drops when other processes share the cores: the load
+average and the CPU share the workers actually got are printed for that reason.
 """
 
 from __future__ import annotations
@@ -35,8 +35,10 @@ def _tasks(sweep: Sweep, n: int, direct: bool) -> list[dict]:
     ]
 
 
-def throughput(sweep: Sweep, workers: int, n: int, direct: bool) -> tuple[float, float]:
-    """(cluster start-up [s], cases per second in the steady state)."""
+def throughput(sweep: Sweep, workers: int, n: int, direct: bool) -> tuple[float, float, float]:
+    """(cluster start-up [s], cases per second in the steady state, CPU share [-]: the
+    workers' process CPU time over their wall time per case; below 1 when other processes
+    take the cores)."""
     from distributed import Client, LocalCluster, wait
 
     t0 = time.perf_counter()
@@ -69,7 +71,9 @@ def throughput(sweep: Sweep, workers: int, n: int, direct: bool) -> tuple[float,
     bad = [r["record"]["case_id"] for r in results if r["record"]["status"] != "complete"]
     if bad:
         print(f"  warning: cases not complete: {', '.join(bad)}")
-    return startup, n / elapsed
+    records = [r["record"] for r in results]
+    share = sum(r["cpu_time"] for r in records) / sum(r["wall_time"] for r in records)
+    return startup, n / elapsed, share
 
 
 def cost_per_case(sweep: Sweep, direct: bool, repeats: int) -> float:
@@ -114,11 +118,12 @@ def main() -> int:
 
     rates = {}
     for workers in (1, 2):
-        startup, rate = throughput(sweep, workers, args.cases, args.direct)
+        startup, rate, share = throughput(sweep, workers, args.cases, args.direct)
         rates[workers] = rate
         print(
             f"{workers} worker(s): {rate:.2f} cases/s over {args.cases} cases "
-            f"(cluster start-up {startup:.1f} s)"
+            f"(cluster start-up {startup:.1f} s; workers got {100 * share:.0f} % of a core "
+            "while running a case)"
         )
     print(f"speed-up 2 vs 1 workers: {rates[2] / rates[1]:.2f}")
     print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")

@@ -130,7 +130,7 @@ def execute_case(task: Mapping[str, Any]) -> dict[str, Any]:
     from orchestrator.results import write_results
     from orchestrator.scenario import ScenarioError, parse_scenario
 
-    wall = time.perf_counter()
+    wall, cpu = time.perf_counter(), time.process_time()
     record: dict[str, Any] = {
         "case_id": task["case_id"],
         "index": task["index"],
@@ -165,6 +165,7 @@ def execute_case(task: Mapping[str, Any]) -> dict[str, Any]:
         tail = traceback.format_exc(limit=-3)
         record.update(status=FAILED, error=f"{type(error).__name__}: {error}", traceback=tail)
     record["wall_time"] = time.perf_counter() - wall
+    record["cpu_time"] = time.process_time() - cpu  # < wall_time when the cores are shared
     return {"record": record, "files": files}
 
 

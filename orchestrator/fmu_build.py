@@ -90,6 +90,22 @@ def build_all(out_dir: Path | str) -> list[Path]:
     return [build_fmu(model, out) for model in fmu_sources()]
 
 
+def fmu_is_complete(path: Path) -> bool:
+    """Whether ``path`` holds a modelDescription, the slave module and a binary for this
+    platform (what a host needs to load it)."""
+    import zipfile
+
+    from fmpy import platform, sharedLibraryExtension
+
+    try:
+        with zipfile.ZipFile(path) as archive:
+            names = set(archive.namelist())
+    except (OSError, zipfile.BadZipFile):
+        return False
+    binary = f"binaries/{platform}/{path.stem}{sharedLibraryExtension}"
+    return {"modelDescription.xml", "resources/slavemodule.txt", binary} <= names
+
+
 def default_cache_dir() -> Path:
     base = os.environ.get("GROUNDSIM_CACHE") or os.path.join(
         os.environ.get("XDG_CACHE_HOME", os.path.expanduser("~/.cache")), "groundsim"
@@ -105,11 +121,19 @@ def ensure_fmus(cache_dir: Path | str | None = None) -> dict[str, Path]:
     """
     cache = Path(cache_dir) if cache_dir else default_cache_dir()
     target = cache / f"fmus-{source_hash()}"
+    if target.is_dir() and not all(fmu_is_complete(p) for p in target.glob("*.fmu")):
+        shutil.rmtree(target, ignore_errors=True)  # a broken entry (e.g. an older builder's)
     if not target.is_dir():
         cache.mkdir(parents=True, exist_ok=True)
         tmp = Path(tempfile.mkdtemp(prefix="building-", dir=cache))
         try:
-            build_all(tmp)
+            built = build_all(tmp)
+            broken = [p.name for p in built if not fmu_is_complete(p)]
+            if broken:
+                raise RuntimeError(
+                    f"FMU build produced incomplete FMUs (no binary for this platform or no "
+                    f"modelDescription): {', '.join(broken)}"
+                )
             try:
                 tmp.rename(target)
             except OSError:  # another process finished first

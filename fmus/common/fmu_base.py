@@ -43,6 +43,9 @@ from pythonfmu.variables import Boolean, Integer, Real, String
 from fmus.common.units import unit_definition
 from fmus.common.variables import ParameterError, Variable, check_parameters
 
+#: modelDescription path -> variable names (instances of one FMU parse it once per process)
+_MD_NAMES: dict[str, list[str]] = {}
+
 _PY_VARIABLE = {"Real": Real, "Integer": Integer, "Boolean": Boolean, "String": String}
 
 
@@ -109,6 +112,8 @@ class GroundsimSlave(Fmi2Slave):
         self.parameters: dict[str, Any] = {}
         self._parameter_key: tuple[Any, ...] | None = None
         self._failure: str | None = None
+        self._initializing = False
+        self._check_model_description()
         for i, v in enumerate(variables):
             self.register_variable(
                 _PY_VARIABLE[v.type](
@@ -119,6 +124,36 @@ class GroundsimSlave(Fmi2Slave):
                     getter=lambda i=i: self.values[i],
                     setter=lambda x, i=i: self.values.__setitem__(i, x),
                 )
+            )
+
+    def _check_model_description(self) -> None:
+        """Refuse to run when the loaded adapter does not match this FMU's modelDescription.
+
+        pythonfmu FMUs share one interpreter: in a process that has already imported another
+        copy of groundsim's ``fmus`` package (another version of the FMU, or the source tree),
+        the slave may run that copy's code, and value references would silently mean other
+        variables. The names in value-reference order must equal the FMU's own.
+        """
+        if not self.resources:
+            return
+        from pathlib import Path
+        from xml.etree import ElementTree
+
+        md = Path(self.resources).parent / "modelDescription.xml"
+        names = _MD_NAMES.get(str(md))
+        if names is None:
+            if not md.is_file():
+                return  # being built: there is no modelDescription yet
+            root = ElementTree.parse(md).getroot()
+            names = _MD_NAMES[str(md)] = [v.get("name") for v in root.iter("ScalarVariable")]
+        if names != [v.name for v in self.VARIABLES]:
+            import fmus.common
+
+            raise RuntimeError(
+                f"{self.MODEL_NAME}: this FMU's modelDescription ({md}) does not match the "
+                f"adapter code loaded from {Path(fmus.common.__file__).parents[1]}: another "
+                "version of groundsim's fmus package is already imported in this process. "
+                "Use FMUs built from the same sources, or run this FMU in its own process."
             )
 
     # --- hooks for the model adapters ------------------------------------------------------
@@ -132,9 +167,32 @@ class GroundsimSlave(Fmi2Slave):
         raise NotImplementedError
 
     # --- FMI life cycle --------------------------------------------------------------------
-    def exit_initialization_mode(self) -> None:
+    def enter_initialization_mode(self) -> None:
+        self._initializing = True
+
+    def _initial_outputs(self) -> None:
+        """Outputs during initialisation mode, from the parameters and inputs set so far.
+
+        Hosts such as libcosim exchange values in initialisation mode; the outputs must then be
+        the initial ones, not the start values. The model's history is left untouched (its
+        state is restored), and a parameter error is reported at exitInitializationMode.
+        """
         try:
-            self._build_model()
+            key = tuple(self.values[i] for i in self._parameter_refs)
+            if self.model is None or key != self._parameter_key:
+                self._build_model()
+            saved_state = self.model.get_state()
+            self.update_outputs()
+            self.model.set_state(saved_state)
+        except Exception:  # noqa: BLE001 - reported with its message at exit
+            pass
+
+    def exit_initialization_mode(self) -> None:
+        self._initializing = False
+        try:
+            key = tuple(self.values[i] for i in self._parameter_refs)
+            if self.model is None or key != self._parameter_key:
+                self._build_model()
         except ParameterError as error:
             self.log(f"{self.MODEL_NAME}: {error}", Fmi2Status.error)
             raise
@@ -209,6 +267,8 @@ class GroundsimSlave(Fmi2Slave):
 
     def get_real(self, vrs: list[int]) -> list[float]:
         self._check_type(vrs, "Real")
+        if self._initializing:
+            self._initial_outputs()
         values = self.values
         return [values[vr] for vr in vrs]
 
@@ -220,6 +280,8 @@ class GroundsimSlave(Fmi2Slave):
 
     def get_boolean(self, vrs: list[int]) -> list[bool]:
         self._check_type(vrs, "Boolean")
+        if self._initializing:
+            self._initial_outputs()
         values = self.values
         return [bool(values[vr]) for vr in vrs]
 

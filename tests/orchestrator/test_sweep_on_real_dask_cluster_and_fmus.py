@@ -166,3 +166,17 @@ def test_fmu_failing_mid_run_is_recorded_and_the_sweep_continues(tmp_path, toy_f
     ts2, _, _ = read_results(tmp_path / "out" / "cases" / "case_00002")
     alone = run_scenario(load_sweep(sweep).scenario(load_sweep(sweep).cases()[2]), plots=False)
     np.testing.assert_array_equal(ts2["B.x_b"], alone.timeseries["B.x_b"])
+
+
+def test_direct_mode_sweep_equals_direct_single_runs(tmp_path) -> None:
+    path = write_sweep(tmp_path, ROCK_SWEEP.replace("cases = 2", "cases = 1"))
+    out = run_sweep(path, tmp_path / "out", workers=0, direct=True)
+    assert out.complete == 2
+    sweep = load_sweep(path)
+    _, rows = read_table(tmp_path / "out" / "table.csv")
+    for case, row in zip(sweep.cases(), rows):
+        alone = run_scenario(sweep.scenario(case), direct=True, plots=False)
+        for key, value in alone.summary.items():
+            assert row[key] == value, (case.case_id, key)
+        _, _, run = read_results(tmp_path / "out" / "cases" / case.case_id)
+        assert run["mode"] == "direct"

@@ -143,14 +143,13 @@ def test_libcosim_from_ssp_equals_libcosim_from_osp(archive, scenario, fmus, tmp
 
 @needs_libcosim
 def test_libcosim_from_ssp_equals_our_jacobi_master(archive, own):
-    """libcosim leaves initialisation on values exchanged *inside* initialisation mode, where
-    our FMUs still report start values (they compute outputs on leaving it), so the t = 0
-    row of a fed FMU differs (the seabed sees a ship at rest); every step after it agrees."""
+    """libcosim exchanges values *inside* initialisation mode; our FMUs report their initial
+    outputs there (fmu_base computes them from the parameters and inputs set so far), so even
+    the t = 0 row of a fed FMU agrees (the seabed sees the ship at 5 m/s, not at rest)."""
     ts = run_libcosim(archive).timeseries
-    assert ts["Seabed.contact_velocity_x"][0] == 0.0
+    assert ts["Seabed.contact_velocity_x"][0] == pytest.approx(5.0)
     assert own["Seabed.contact_velocity_x"][0] == pytest.approx(5.0)
-    later = TimeSeries(ts.time[1:], {n: ts[n][1:] for n in ts.names})
-    assert_same_series(own, later, rtol=1e-9, times=later.time)
+    assert_same_series(own, ts, rtol=1e-9, times=ts.time)
 
 
 def test_a_broken_archive_gives_a_located_error(tmp_path):

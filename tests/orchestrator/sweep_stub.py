@@ -65,3 +65,11 @@ def stub_runner(scenario: Any, *, direct: bool = False) -> RunResult:
         summary=expected_summary(speed, east, depth),
         mode="direct" if direct else "fmi",
     )
+
+
+def fmu_cache_sizes() -> tuple[int, int]:
+    """(cached masters, extracted FMU files) of this process (run on Dask workers)."""
+    from orchestrator.master import _FILES
+    from orchestrator.run import _MASTERS
+
+    return len(_MASTERS), len(_FILES)

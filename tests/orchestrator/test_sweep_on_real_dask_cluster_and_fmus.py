@@ -22,6 +22,7 @@ from orchestrator.sweep import load_sweep
 from orchestrator.sweep_runner import read_records, read_table, run_sweep
 from tests.orchestrator.conftest import toy_scenario_text
 from tests.orchestrator.sweep_helpers import write_sweep
+from tests.orchestrator.sweep_stub import fmu_cache_sizes
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -122,9 +123,13 @@ def test_scheduler_cluster_equals_local_cluster_equals_single_runs(tmp_path, fmu
                 time.sleep(0.5)
         assert len(pids) == 2 and os.getpid() not in pids
         remote = run_sweep(path, tmp_path / "remote", scheduler=address)
+        with Client(address, timeout="5s") as client:
+            # each worker process extracted the 3 FMUs once and built one master, reused
+            caches = client.run(fmu_cache_sizes)
     finally:
         _stop(procs)
     assert (remote.complete, remote.failed) == (4, 0)
+    assert sorted(caches.values()) == [(1, 3), (1, 3)], caches
     table = (tmp_path / "local" / "table.csv").read_bytes()
     assert (tmp_path / "remote" / "table.csv").read_bytes() == table
     workers = {r["worker"] for r in read_records(tmp_path / "remote").values()}

@@ -39,6 +39,7 @@ import shutil
 import socket
 import sys
 import tempfile
+import threading
 import time
 import traceback
 import uuid
@@ -75,6 +76,9 @@ Runner = Callable[..., Any]
 
 # --- the worker side -----------------------------------------------------------------------
 _RUNNERS: dict[str, Runner] = {}
+#: one case at a time per process: pythonfmu FMUs share one interpreter and the cached masters
+#: are not thread-safe, so on a worker started with several threads the cases serialise
+_RUN_LOCK = threading.Lock()
 _CLOSE_REGISTERED = False
 
 
@@ -149,7 +153,8 @@ def execute_case(task: Mapping[str, Any]) -> dict[str, Any]:
         return {"record": record, "files": files}
     try:
         runner = resolve_runner(task.get("runner"))
-        result = runner(scenario, direct=bool(task["direct"]))
+        with _RUN_LOCK:
+            result = runner(scenario, direct=bool(task["direct"]))
         with tempfile.TemporaryDirectory(prefix="groundsim-case-") as tmp:
             write_results(tmp, result, plots=False, scenario=scenario)
             for p in sorted(Path(tmp).iterdir()):
@@ -677,6 +682,14 @@ def _run_dask(
                 ) from None
         ran = 0
         try:
+            threads = {w.get("nthreads", 1) for w in client.scheduler_info()["workers"].values()}
+            if max(threads, default=1) > 1:
+                log.warning(
+                    "Dask workers with %d threads: cases run one at a time per worker process "
+                    "(FMUs share one interpreter); start workers with --nthreads 1 and more "
+                    "--nworkers instead",
+                    max(threads),
+                )
             futures: dict[str, tuple[Case, dict[str, Any], int]] = {}
             submitted = []
             for case, data, _, _ in todo:

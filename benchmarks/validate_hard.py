@@ -4,7 +4,7 @@
 
 Regenerates every table and figure of docs/validation_hard.md (the part between the
 GENERATED markers; the discussion around it is written by hand) and the PNG files
-docs/figures/validation_hard_*.png. About one minute on the 2-core development machine.
+docs/figures/validation_hard_*.png. About 90 s on the shared 2-core development machine.
 
 What runs where (said again in the generated tables):
 

@@ -1,6 +1,6 @@
 """Hard-grounding validation: reference case, severe variant, off-centre and secondary impact.
 
-    python benchmarks/validate_hard.py [--quick]
+    python benchmarks/validate_hard.py [--quick] [--out DIR]
 
 Regenerates every table and figure of docs/validation_hard.md (the part between the
 GENERATED markers; the discussion around it is written by hand) and the PNG files
@@ -16,8 +16,9 @@ What runs where (said again in the generated tables):
   monolithic RK4 at the ship's ``max_internal_step`` = 0.05 s, no FMI), because it needs many
   runs; the macro-step table shows how far the direct mode is from the co-simulation.
 
-``--quick`` shortens the end time to 20 s (for a smoke run; the committed figures are from a
-full run).
+``--quick`` shortens the end time to 20 s (a smoke run) and writes into ``--out`` (default: a
+``validate_hard_quick`` folder in the system temporary directory), never into docs/: the
+committed figures and tables are from a full run.
 """
 
 from __future__ import annotations
@@ -424,8 +425,18 @@ def fig_secondary(sec: Any, off: Any) -> str:
 # --- the study ---------------------------------------------------------------------------------
 def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--quick", action="store_true", help="20 s runs (smoke test)")
+    ap.add_argument("--quick", action="store_true", help="20 s runs (smoke test), not into docs/")
+    ap.add_argument("--out", type=Path, default=None, help="write the doc and figures here")
     args = ap.parse_args(argv)
+    global FIGURES, DOC
+    out_dir = args.out
+    if out_dir is None and args.quick:
+        import tempfile
+
+        out_dir = Path(tempfile.gettempdir()) / "validate_hard_quick"
+    if out_dir is not None:
+        FIGURES, DOC = out_dir / "figures", out_dir / "validation_hard.md"
+        out_dir.mkdir(parents=True, exist_ok=True)
     wall0 = time.perf_counter()
     end = {"master.end_time": 20.0} if args.quick else {}
     scen = {k: load_scenario(p) for k, p in CASES.items()}

@@ -680,6 +680,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         "GM_T 5.0 m": {"ship.gm_transverse": 5.0},
         "GM_L 90 m": {"ship.gm_longitudinal": 90.0},
         "GM_L 360 m": {"ship.gm_longitudinal": 360.0},
+        "roll and pitch near-locked (GM_T 100 m, GM_L 10 km)": {
+            "ship.gm_transverse": 100.0,
+            "ship.gm_longitudinal": 10000.0,
+        },
         "damping ratios x0.5": {
             "ship.damping_ratio_heave": 0.1,
             "ship.damping_ratio_pitch": 0.1,

@@ -278,9 +278,11 @@ def fig_footprint(results: Mapping[str, Any], scenarios: Mapping[str, Scenario])
         x, y = ts[f"{SEABED}.contact_point_x"], ts[f"{SEABED}.contact_point_y"]
         pen = ts[f"{SEABED}.penetration"]
         sca = ax.scatter(x[ic], y[ic], c=pen[ic], s=6, cmap="viridis", vmin=0)
-        brk = ic & (ts[f"{STRUCT}.inner_bottom_breached"] > 0.5) & (pen > 2.0)
+        h_db = float(sc.structure["double_bottom_height"])
+        brk = ic & (ts[f"{STRUCT}.inner_bottom_breached"] > 0.5) & (pen > h_db)
         if brk.any():
-            ax.scatter(x[brk], y[brk], marker="x", color="r", s=8, label="inner bottom torn")
+            lab = "inner bottom torn (breached, penetration > double-bottom height)"
+            ax.scatter(x[brk], y[brk], marker="x", color="r", s=8, label=lab)
             ax.legend(fontsize=7, loc="lower left")
         fig.colorbar(sca, ax=ax, label="penetration m")
         ax.set_ylim(b / 2 + 1, -b / 2 - 1)  # starboard down, seen from above

@@ -124,6 +124,18 @@ def test_secondary_impact_contact_lost_and_regained(secondary):
     assert ts["Seabed.penetration"][b0 : b1 + 1].max() > 0.1
 
 
+def test_secondary_impact_dissipates_a_large_share(secondary):
+    """Yu, Liu & Amdahl (conclusions 5, 6): secondary impacts can add much of the dissipated
+    energy, which a first-impact (decoupled) analysis misses. Here: more than 20 % of the
+    structural + friction energy is dissipated after the first contact ends (49 % found)."""
+    ts = secondary.timeseries
+    e = ts["BottomStructure.dissipated_energy"] + ts["BottomStructure.friction_energy"]
+    (_, a1), (b0, _) = intervals(ts.time, ts["Seabed.in_contact"])[:2]
+    first = e[a1 + 1]  # the first row out of contact holds all of the first impact
+    assert e[b0 - 1] == pytest.approx(first, rel=1e-9)  # nothing dissipated in the gap
+    assert e[-1] - first > 0.2 * e[-1], (first, e[-1])
+
+
 def test_secondary_impact_same_in_fmi_and_direct_mode(secondary):
     direct = run_scenario(SECONDARY, direct=True)
     assert direct.status == "complete", direct.error

@@ -18,10 +18,12 @@ import sys
 import tempfile
 from pathlib import Path
 
-import fmus.common
-
 #: the ``fmus`` source folder (works for editable and regular installs)
-FMUS_DIR = Path(fmus.common.__file__).resolve().parents[1]
+#: (beside this package: both are top-level packages of the distribution, in a checkout and in
+#: site-packages). Not taken from ``fmus.common.__file__``: in a process that has loaded one
+#: of our FMUs first, pythonfmu puts the FMU's resources at the front of sys.path, and the
+#: ``fmus`` namespace may then resolve to that FMU's partial copy.
+FMUS_DIR = Path(__file__).resolve().parents[1] / "fmus"
 _SKIP_DIRS = {"__pycache__", "tests", ".pytest_cache"}
 _SKIP_SUFFIXES = {".pyc", ".pyo"}
 
@@ -121,13 +123,16 @@ def ensure_fmus(cache_dir: Path | str | None = None) -> dict[str, Path]:
     """
     cache = Path(cache_dir) if cache_dir else default_cache_dir()
     target = cache / f"fmus-{source_hash()}"
-    if target.is_dir() and not all(fmu_is_complete(p) for p in target.glob("*.fmu")):
+    cached = list(target.glob("*.fmu"))
+    if target.is_dir() and not (cached and all(fmu_is_complete(p) for p in cached)):
         shutil.rmtree(target, ignore_errors=True)  # a broken entry (e.g. an older builder's)
     if not target.is_dir():
         cache.mkdir(parents=True, exist_ok=True)
         tmp = Path(tempfile.mkdtemp(prefix="building-", dir=cache))
         try:
             built = build_all(tmp)
+            if not built:
+                raise RuntimeError(f"no FMU sources found under {FMUS_DIR}")
             broken = [p.name for p in built if not fmu_is_complete(p)]
             if broken:
                 raise RuntimeError(

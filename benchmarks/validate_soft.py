@@ -1,0 +1,442 @@
+"""Soft-grounding validation against Pedersen (1994): large-scale tests 1 and 2, 1:60 model test.
+
+Runs the full coupled FMU co-simulation (fmpy master, not the direct mode):
+
+- every row of Table 1 (shared/validation/README.md section 1) at both ends of its slope range,
+  each built from ``examples/soft_grounding_test1.toml`` by ``with_values`` (impact velocity,
+  slope): stopping distance against the measured value and the paper's computed values, and
+  whether the goal holds (measured value inside the band of the two slope ends, or the nearer
+  end within 15 % of the measurement);
+- the model test (section 2, ``examples/soft_grounding_model_test.toml``): furrow depth,
+  vertical soil reaction and effective friction coefficient histories, and the qualitative
+  finding (effective friction well above the Coulomb value 0.3-0.4).
+
+Writes PNG figures into docs/figures/ and prints the tables (Markdown). Options:
+``--sensitivity`` adds the other pore-pressure drives and two other sands (test 1 at 1:12, test
+2 at 1:11); ``--mesh-study`` adds the hull-mesh convergence study; ``--update-docs`` rewrites
+the generated block of docs/validation_soft.md. The default run takes 2-4 min on the 2-core
+development machine (4 + 1 runs); ``--sensitivity --mesh-study`` about 10 min more.
+
+    python benchmarks/validate_soft.py [--sensitivity] [--mesh-study] [--update-docs]
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from orchestrator.run import run_scenario  # noqa: E402
+from orchestrator.scenario import Scenario, load_scenario  # noqa: E402
+
+TEST1 = ROOT / "examples" / "soft_grounding_test1.toml"
+MODEL_TEST = ROOT / "examples" / "soft_grounding_model_test.toml"
+FIGURES = ROOT / "docs" / "figures"
+DOC = ROOT / "docs" / "validation_soft.md"
+BEGIN, END = "<!-- validate_soft:begin -->", "<!-- validate_soft:end -->"
+
+#: Pedersen (1994) Table 1, tests 1 and 2 (README section 1): test, impact velocity [m/s],
+#: slope range 1:X (steep, gentle), measured stopping distance [m], the paper's computed value
+#: at each slope end [m]
+TABLE1: tuple[tuple[int, float, tuple[float, float], float, tuple[float, float]], ...] = (
+    (1, 2.5, (12.0, 14.0), 9.6, (10.9, 11.6)),
+    (2, 5.1, (9.0, 11.0), 16.4, (16.6, 18.1)),
+)
+#: goal: measured value inside the band of the two slope ends, or within this of the nearer end
+GOAL_TOLERANCE = 0.15
+#: model test (README section 2): speed, slope, Coulomb range of sand on steel
+MODEL_SPEED, MODEL_SLOPE, COULOMB = 0.464, 1.0 / 6.0, (0.3, 0.4)
+#: the model-test window analysed: the carriage holds the horizontal speed within a few percent
+MODEL_WINDOW = 1.2  # s
+
+
+def case(base: Scenario, velocity: float, slope_x: float, extra: dict[str, Any] | None = None):
+    """The scenario of one Table-1 row end: test 1's file with velocity and slope changed."""
+    values = {"ship.initial_surge_velocity": velocity, "seabed.seabed_slope_upper": 1.0 / slope_x}
+    return base.with_values({**values, **(extra or {})})
+
+
+@dataclass
+class Run:
+    """What one large-scale run gives."""
+
+    stopping_distance: float
+    stopped: bool
+    stop_time: float
+    max_penetration: float
+    final_trim: float
+    max_bow_rise: float
+    energy_balance_error: float
+    speed_at_contact: float
+    wall_time: float
+    time: np.ndarray
+    surge: np.ndarray
+    travel: np.ndarray
+    vertical_force: np.ndarray
+
+
+def run_large_scale(scenario: Scenario) -> Run:
+    """Run one case through the FMI master; the summary plus the histories for the figures."""
+    t0 = time.perf_counter()
+    result = run_scenario(scenario)
+    wall = time.perf_counter() - t0
+    if result.status != "complete":
+        raise RuntimeError(f"run incomplete: {result.error}")
+    ts, s = result.timeseries, result.summary
+    t = ts.time
+    u = ts["ShipDynamics.surge_velocity"]
+    contact = ts["Seabed.in_contact"] > 0.5
+    i0 = int(np.argmax(contact))
+    north = ts["ShipDynamics.north"]
+    east = ts["ShipDynamics.east"]
+    travel = np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(north), np.diff(east)))))
+    travel = travel - travel[i0]
+    theta = ts["ShipDynamics.pitch"]
+    fx, fz = ts["Seabed.soil_force_x"], ts["Seabed.soil_force_z"]
+    vertical = -(-np.sin(theta) * fx + np.cos(theta) * fz)  # upward soil reaction, earth frame
+    return Run(
+        stopping_distance=float(s["stopping_distance"]),
+        stopped=bool(np.any(u[i0:] < 0.05)),
+        stop_time=float(t[i0 + int(np.argmax(u[i0:] < 0.05))] - t[i0])
+        if np.any(u[i0:] < 0.05)
+        else math.nan,
+        max_penetration=float(s["max_penetration"]),
+        final_trim=float(s["final_trim"]),
+        max_bow_rise=float(s["max_bow_rise"]),
+        energy_balance_error=float(s["energy_balance_error"]),
+        speed_at_contact=float(u[i0]),
+        wall_time=wall,
+        time=t - t[i0],
+        surge=u,
+        travel=travel,
+        vertical_force=vertical,
+    )
+
+
+def goal(measured: float, ends: tuple[float, float]) -> tuple[bool, str]:
+    """README section 1 goal: measured inside the band of the two slope ends, or the nearer
+    end within 15 % of the measurement. Returns (holds, how)."""
+    lo, hi = min(ends), max(ends)
+    if lo <= measured <= hi:
+        return True, "inside band"
+    nearest = lo if abs(lo - measured) < abs(hi - measured) else hi
+    dev = (nearest - measured) / measured
+    return abs(dev) <= GOAL_TOLERANCE, f"nearer end {dev:+.1%}"
+
+
+def large_scale_table(base: Scenario) -> tuple[list[str], dict[tuple[int, float], Run], bool]:
+    runs: dict[tuple[int, float], Run] = {}
+    lines = [
+        "| test | V m/s | slope | groundsim m | paper's model m | measured m | groundsim vs "
+        "measured | stop time s | max furrow m | final trim deg | bow rise m | energy error | "
+        "wall s |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    verdicts = []
+    all_hold = True
+    for test, v, slopes, measured, paper in TABLE1:
+        ends = []
+        for x, paper_value in zip(slopes, paper, strict=True):
+            r = run_large_scale(case(base, v, x))
+            runs[(test, x)] = r
+            ends.append(r.stopping_distance)
+            note = "" if r.stopped else " (not stopped)"
+            lines.append(
+                f"| {test} | {v} | 1:{x:g} | {r.stopping_distance:.2f}{note} | {paper_value} | "
+                f"{measured} | {(r.stopping_distance - measured) / measured:+.1%} | {r.stop_time:.1f} | "
+                f"{r.max_penetration:.3f} | {math.degrees(r.final_trim):.2f} | "
+                f"{r.max_bow_rise:.2f} | {r.energy_balance_error:.2%} | {r.wall_time:.1f} |"
+            )
+            print(lines[-1], flush=True)
+        holds, how = goal(measured, (ends[0], ends[1]))
+        all_hold &= holds
+        verdicts.append(
+            f"- test {test}: band {min(ends):.2f}-{max(ends):.2f} m, measured {measured} m: "
+            f"goal {'HOLDS' if holds else 'MISSED'} ({how})"
+        )
+    return lines + [""] + verdicts, runs, all_hold
+
+
+def sensitivity_table(base: Scenario) -> list[str]:
+    """Macro step, the other pore-pressure drives, other sands, no damping and a smaller bilge
+    radius, at test 1 1:12 and test 2 1:11 (macro step ``STUDY_STEP`` unless said)."""
+    variants: tuple[tuple[str, dict[str, Any]], ...] = (
+        ("default, macro step 0.005 s (as the examples)", {"master.macro_step": 0.005,
+                                                          "ship.max_internal_step": 0.005}),
+        ("default: drainage drive, d = 0.2 mm, phi 35 deg", {}),
+        ("bed_normal drive (Pedersen's, no ploughing term)", {"seabed.soil_pore_pressure_drive": "bed_normal"}),
+        ("hull_normal drive (full Darcy ploughing)", {"seabed.soil_pore_pressure_drive": "hull_normal"}),
+        ("finer sand d = 0.15 mm (k x 0.56)", {"seabed.soil_grain_diameter": 1.5e-4}),
+        ("coarser sand d = 0.30 mm (k x 2.25)", {"seabed.soil_grain_diameter": 3.0e-4}),
+        ("denser sand phi = 38 deg (psi 7.5 deg)", {"seabed.soil_friction_angle": math.radians(38.0)}),
+        ("no heave/pitch damping (as Pedersen's model)",
+         {"ship.damping_ratio_heave": 0.0, "ship.damping_ratio_pitch": 0.0}),
+        ("bilge radius 0.3 m (nearer Pedersen's flat bottom + plane sides)",
+         {"seabed.bilge_radius": 0.3}),
+    )  # fmt: skip
+    lines = [
+        "| variant (macro step 0.01 s unless said) | test 1, 1:12 (measured 9.6) m | "
+        "test 2, 1:11 (measured 16.4) m |",
+        "|---|---|---|",
+    ]
+    for name, extra in variants:
+        a = run_large_scale(case(base, 2.5, 12.0, {**STUDY_STEP, **extra}))
+        b = run_large_scale(case(base, 5.1, 11.0, {**STUDY_STEP, **extra}))
+        lines.append(
+            f"| {name} | {a.stopping_distance:.2f} ({(a.stopping_distance - 9.6) / 9.6:+.0%}) | "
+            f"{b.stopping_distance:.2f} ({(b.stopping_distance - 16.4) / 16.4:+.0%}) |"
+        )
+        print(lines[-1], flush=True)
+    return lines
+
+
+MESH_STUDY = (0.5, 0.25, 0.125, 0.09, 0.06, 0.045, 0.035)
+#: macro step of the sensitivity and mesh studies (half the cost of the examples' 0.005 s; the
+#: stopping distance differs by < 0.1 %, shown by the first rows of both tables)
+STUDY_STEP = {"master.macro_step": 0.01, "ship.max_internal_step": 0.01}
+
+
+def mesh_study(base: Scenario) -> tuple[list[str], dict[float, tuple[float, float]]]:
+    """Stopping distance against the hull panel size (test 1 at 1:12, test 2 at 1:11)."""
+    lines = [
+        "| mesh_resolution m (macro step 0.01 s) | test 1, 1:12 m | test 2, 1:11 m | "
+        "wall s (both) |",
+        "|---|---|---|---|",
+    ]
+    out: dict[float, tuple[float, float]] = {}
+    for res in MESH_STUDY:
+        extra = {**STUDY_STEP, "seabed.mesh_resolution": res}
+        a = run_large_scale(case(base, 2.5, 12.0, extra))
+        b = run_large_scale(case(base, 5.1, 11.0, extra))
+        out[res] = (a.stopping_distance, b.stopping_distance)
+        lines.append(
+            f"| {res} | {a.stopping_distance:.2f} | {b.stopping_distance:.2f} | "
+            f"{a.wall_time + b.wall_time:.0f} |"
+        )
+        print(lines[-1], flush=True)
+    return lines, out
+
+
+def model_test() -> tuple[list[str], dict[str, np.ndarray], bool]:
+    """The 1:60 model test through the master; histories over the analysed window."""
+    scenario = load_scenario(MODEL_TEST)
+    t0 = time.perf_counter()
+    result = run_scenario(scenario)
+    wall = time.perf_counter() - t0
+    if result.status != "complete":
+        raise RuntimeError(f"model test incomplete: {result.error}")
+    ts = result.timeseries
+    h = model_histories(ts, float(scenario.data["ship"]["mass"]))
+    window = h["time"] <= MODEL_WINDOW
+    k = {key: val[window] for key, val in h.items() if isinstance(val, np.ndarray)}
+    steady = k["mu_eff"][len(k["mu_eff"]) // 2 :]
+    speed_dev = float(np.max(np.abs(k["speed"] - MODEL_SPEED)) / MODEL_SPEED)
+    holds = bool(steady.min() > COULOMB[1])
+    lines = [
+        "| quantity | groundsim (co-simulation) |",
+        "|---|---|",
+        f"| travel analysed | {k['travel'][-1]:.3f} m ({MODEL_WINDOW} s) |",
+        f"| horizontal speed: largest deviation from 0.464 m/s | {speed_dev:.1%} |",
+        f"| furrow depth at the end (max) | {k['furrow'][-1] * 1e3:.1f} mm "
+        f"({k['furrow'].max() * 1e3:.1f} mm) |",
+        f"| vertical soil reaction at the end | {k['vertical'][-1]:.1f} N "
+        f"({k['vertical'][-1] / h['weight']:.1%} of the model weight) |",
+        f"| effective friction, second half: mean (min-max) | {steady.mean():.2f} "
+        f"({steady.min():.2f}-{steady.max():.2f}) |",
+        f"| Coulomb sand/steel (Pedersen) | {COULOMB[0]}-{COULOMB[1]} (model: "
+        f"{scenario.data['seabed']['steel_soil_friction']}) |",
+        f"| trim at the end | {math.degrees(k['pitch'][-1]):.2f} deg |",
+        f"| wall time (2 s simulated, macro step 2 ms) | {wall:.1f} s |",
+        "",
+        f"- qualitative finding (effective friction well above the Coulomb value): "
+        f"{'REPRODUCED' if holds else 'NOT reproduced'} (minimum of the second half "
+        f"{steady.min():.2f} > {COULOMB[1]})",
+    ]
+    for line in lines:
+        print(line, flush=True)
+    return lines, h, holds
+
+
+def model_histories(ts: Any, mass: float) -> dict[str, Any]:
+    """Model-test histories from a result time series: time from first contact, travel,
+    horizontal speed, furrow depth, vertical reaction, effective friction, pitch."""
+    t = ts.time
+    contact = ts["Seabed.in_contact"] > 0.5
+    i0 = int(np.argmax(contact))
+    theta = ts["ShipDynamics.pitch"]
+    u, w = ts["ShipDynamics.surge_velocity"], ts["ShipDynamics.heave_velocity"]
+    fx, fz = ts["Seabed.soil_force_x"], ts["Seabed.soil_force_z"]
+    f_north = np.cos(theta) * fx + np.sin(theta) * fz  # earth frame (pitch only)
+    f_down = -np.sin(theta) * fx + np.cos(theta) * fz
+    beta = math.atan(MODEL_SLOPE)
+    tangential = f_north * math.cos(beta) - f_down * math.sin(beta)  # upslope component
+    normal = -f_north * math.sin(beta) - f_down * math.cos(beta)  # out of the bed
+    mu = -tangential / np.where(np.abs(normal) > 0.0, normal, np.nan)
+    north = ts["ShipDynamics.north"]
+    return {
+        "time": (t - t[i0])[i0:],
+        "travel": (north - north[i0])[i0:],
+        "speed": (u * np.cos(theta) + w * np.sin(theta))[i0:],
+        "furrow": ts["Seabed.penetration"][i0:],
+        "vertical": -f_down[i0:],
+        "mu_eff": mu[i0:],
+        "pitch": theta[i0:],
+        "weight": mass * 9.80665,
+    }
+
+
+# --- figures --------------------------------------------------------------------------------------
+def figure_stopping(runs: dict[tuple[int, float], Run], path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
+    for ax, (test, v, slopes, measured, paper) in zip(axes, TABLE1, strict=True):
+        xs = np.array(slopes)
+        ours = [runs[(test, x)].stopping_distance for x in slopes]
+        ax.axhspan(measured * (1 - GOAL_TOLERANCE), measured * (1 + GOAL_TOLERANCE),
+                   color="0.9", label="measured ±15 %")  # fmt: skip
+        ax.axhline(measured, color="k", lw=1.5, label=f"measured {measured} m")
+        ax.axvspan(xs.min(), xs.max(), color="tab:blue", alpha=0.07, label="measured slope range")
+        ax.plot(xs, paper, "s--", color="tab:orange", label="Pedersen's model (Table 1)")
+        ax.plot(xs, ours, "o-", color="tab:blue", label="groundsim (FMI co-simulation)")
+        ax.set_xlabel("slope 1:X")
+        ax.set_ylabel("stopping distance [m]")
+        ax.set_title(f"test {test}: {v} m/s")
+        ax.set_xlim(xs.min() - 1, xs.max() + 1)
+        ax.set_ylim(0, max(max(ours), max(paper), measured) * 1.3)
+        ax.legend(fontsize=7, loc="lower right")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def figure_histories(runs: dict[tuple[int, float], Run], path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8), constrained_layout=True)
+    for (test, x), r in runs.items():
+        label = f"test {test}, 1:{x:g}"
+        keep = r.time >= -0.5
+        axes[0].plot(r.time[keep], r.surge[keep], label=label)
+        axes[1].plot(r.travel[keep], r.surge[keep], label=label)
+        axes[2].plot(r.time[keep], r.vertical_force[keep] / 1e3, label=label)
+    for test, _, _, measured, _ in TABLE1:
+        axes[1].axvline(measured, color="k", ls=":", lw=1)
+        axes[1].text(measured, 0.2 + 0.3 * test, f" measured {test}", fontsize=7)
+    axes[0].set(xlabel="time from first contact [s]", ylabel="surge speed [m/s]")
+    axes[1].set(xlabel="travel from first contact [m]", ylabel="surge speed [m/s]")
+    axes[2].set(xlabel="time from first contact [s]", ylabel="vertical soil reaction [kN]")
+    axes[0].legend(fontsize=7)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def figure_model_test(h: dict[str, Any], path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8), constrained_layout=True)
+    x = h["travel"]
+    window = h["time"] <= MODEL_WINDOW
+    for ax, key, scale, label in (
+        (axes[0], "furrow", 1e3, "furrow depth [mm]"),
+        (axes[1], "vertical", 1.0, "vertical soil reaction [N]"),
+        (axes[2], "mu_eff", 1.0, "effective friction coefficient [-]"),
+    ):
+        ax.plot(x[window], h[key][window] * scale, color="tab:blue", label="analysed window")
+        ax.plot(x[~window], h[key][~window] * scale, color="tab:blue", ls=":",
+                label="after (carriage speed drifts)")  # fmt: skip
+        ax.set(xlabel="travel from first contact [m]", ylabel=label)
+    axes[2].axhspan(*COULOMB, color="tab:orange", alpha=0.3, label="Coulomb sand/steel 0.3-0.4")
+    axes[2].set_ylim(0, 2.5)
+    axes[2].legend(fontsize=7)
+    fig.suptitle("1:60 model test, bulbous bow forced at 0.464 m/s into a 1:6 slope")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def figure_mesh(study: dict[float, tuple[float, float]], path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 4), constrained_layout=True)
+    res = np.array(sorted(study))
+    ax.plot(res, [study[r][0] for r in res], "o-", label="test 1, 1:12")
+    ax.plot(res, [study[r][1] for r in res], "s-", label="test 2, 1:11")
+    ax.axhline(9.6, color="tab:blue", ls=":", label="measured test 1")
+    ax.axhline(16.4, color="tab:orange", ls=":", label="measured test 2")
+    ax.set_xscale("log")
+    ax.set(xlabel="hull mesh_resolution [m]", ylabel="stopping distance [m]")
+    ax.legend(fontsize=8)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def update_docs(block: str) -> None:
+    text = DOC.read_text(encoding="utf-8")
+    a, b = text.find(BEGIN), text.find(END)
+    if a < 0 or b < a:
+        raise SystemExit(f"{DOC}: markers {BEGIN} / {END} not found")
+    DOC.write_text(text[: a + len(BEGIN)] + "\n" + block + "\n" + text[b:], encoding="utf-8")
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--sensitivity", action="store_true", help="other drives and sands")
+    ap.add_argument("--mesh-study", action="store_true", help="hull-mesh convergence study")
+    ap.add_argument("--update-docs", action="store_true", help=f"rewrite the block in {DOC}")
+    args = ap.parse_args(argv)
+    FIGURES.mkdir(parents=True, exist_ok=True)
+    t_start = time.perf_counter()
+    base = load_scenario(TEST1)
+    out = ["### Large-scale tests (Table 1), FMI co-simulation", ""]
+    print("\n".join(out))
+    lines, runs, holds = large_scale_table(base)
+    out += lines
+    figure_stopping(runs, FIGURES / "validation_soft_stopping.png")
+    figure_histories(runs, FIGURES / "validation_soft_histories.png")
+    out += ["", "### Model test (section 2), FMI co-simulation", ""]
+    print("\n".join(out[-3:]))
+    lines, h, mt_holds = model_test()
+    out += lines
+    figure_model_test(h, FIGURES / "validation_soft_model_test.png")
+    if args.sensitivity:
+        out += ["", "### Sensitivity: pore-pressure drive and sand (FMI co-simulation)", ""]
+        print("\n".join(out[-3:]))
+        out += sensitivity_table(base)
+    if args.mesh_study:
+        out += ["", "### Hull-mesh convergence (FMI co-simulation, default drive and sand)", ""]
+        print("\n".join(out[-3:]))
+        lines, study = mesh_study(base)
+        out += lines
+        figure_mesh(study, FIGURES / "validation_soft_mesh.png")
+    total = time.perf_counter() - t_start
+    out += ["", f"Generated by `python benchmarks/validate_soft.py"
+            f"{' --sensitivity' if args.sensitivity else ''}"
+            f"{' --mesh-study' if args.mesh_study else ''}` in {total:.0f} s wall."]  # fmt: skip
+    print(out[-1])
+    if args.update_docs:
+        update_docs("\n".join(out))
+    return 0 if (holds and mt_holds) else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

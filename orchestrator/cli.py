@@ -73,7 +73,13 @@ def _parser() -> argparse.ArgumentParser:
         default=None,
         help="coupling algorithm (overrides [master].algorithm)",
     )
-    r.add_argument("--step", type=float, default=None, help="macro step [s] (overrides the file)")
+    r.add_argument(
+        "--step",
+        type=float,
+        default=None,
+        help="macro step [s] (overrides the file; the output interval is kept if it is a "
+        "multiple of it, else every step is recorded)",
+    )
     r.add_argument("--direct", action="store_true", help="direct mode (no FMI)")
     r.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     pl = sub.add_parser("plot", help="(re)draw the plots of a results folder")

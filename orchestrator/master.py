@@ -169,18 +169,25 @@ def load_fmu_file(path: Path | str) -> FmuFile:
 _LIVE_MASTERS: weakref.WeakSet[Any] = weakref.WeakSet()
 
 
-@atexit.register
-def _shutdown() -> None:  # pragma: no cover - process exit
-    """Free every FMU instance while the interpreter is still whole, then the extracted files.
-
-    Freeing pythonfmu instances from ``__del__`` during interpreter finalisation (or after
-    their files are gone) corrupted the heap now and then at exit.
-    """
+def close_all_masters() -> None:
+    """Free the FMU instances of every live master (they stay usable: ``run`` re-creates
+    nothing, so call this only when done). Test sessions call it before their plugins are
+    torn down; the atexit hook calls it at exit."""
     for master in list(_LIVE_MASTERS):
         try:
             master.close()
         except Exception:
             pass
+
+
+@atexit.register
+def _shutdown() -> None:  # pragma: no cover - process exit
+    """Free every FMU instance while the interpreter is still whole, then the extracted files.
+
+    Freeing pythonfmu instances from ``__del__`` during interpreter finalisation (or after
+    pytest's faulthandler plugin was torn down) corrupted the heap now and then at exit.
+    """
+    close_all_masters()
     for f in _FILES.values():
         shutil.rmtree(f.unzip_dir, ignore_errors=True)
 
@@ -821,4 +828,12 @@ class Master:
             pass
 
 
-__all__ = ["FmuError", "FmuFile", "FmuLoadError", "Instance", "Master", "load_fmu_file"]
+__all__ = [
+    "FmuError",
+    "FmuFile",
+    "FmuLoadError",
+    "Instance",
+    "Master",
+    "close_all_masters",
+    "load_fmu_file",
+]

@@ -120,7 +120,8 @@ def run_scenario(
     """Run ``scenario`` (a ``Scenario`` or a TOML path); write ``out_dir`` if given.
 
     ``algorithm`` / ``macro_step`` override the scenario's [master] values (the override is
-    validated like the file). ``direct=True`` runs the in-process direct mode
+    validated like the file; with a new step the output interval is kept when it is a whole
+    multiple of it, else every step is recorded). ``direct=True`` runs the in-process direct mode
     (``orchestrator.direct.run_direct``). ``fmus``: model identifier -> FMU path to use
     instead of the build cache. FMU failures do not raise: the result is "incomplete" with the
     error, and what was computed is written. Scenario errors raise ``ScenarioError``.
@@ -132,7 +133,11 @@ def run_scenario(
         overrides["master.algorithm"] = algorithm
     if macro_step is not None:
         overrides["master.macro_step"] = macro_step
-        if "output_interval" not in scenario.data.get("master", {}):
+        # keep the file's output interval when it is a whole multiple of the new step,
+        # else record every step (a step study must not fail on the recording interval)
+        given = scenario.data.get("master", {}).get("output_interval")
+        k = round(given / macro_step) if isinstance(given, (int, float)) and macro_step > 0 else 0
+        if k < 1 or abs(k * macro_step - given) > 1e-9 * given:
             overrides["master.output_interval"] = macro_step
     if overrides:
         scenario = scenario.with_values(overrides)

@@ -111,3 +111,14 @@ def test_direct_flag_goes_to_the_direct_mode(tmp_path: Path, toy_fmus, monkeypat
     record = json.loads((out / "run.json").read_text())
     assert record["mode"] == "direct" and record["status"] == "complete"
     assert (out / "timeseries.csv").read_text().splitlines()[0] == "time,A.x_a"
+
+
+def test_step_override_keeps_or_resets_the_output_interval(tmp_path: Path, toy_fmus) -> None:
+    from orchestrator.run import run_scenario
+
+    scenario = tmp_path / "toy.toml"
+    scenario.write_text(toy_scenario_text(toy_fmus["ToyMass"], toy_fmus["ToySpring"]))
+    kept = run_scenario(scenario, macro_step=0.025)  # 0.05 is a multiple of 0.025
+    assert len(kept.timeseries) == 41 and kept.macro_step == 0.025
+    every = run_scenario(scenario, macro_step=0.02)  # 0.05 is not: record every step
+    assert len(every.timeseries) == 101

@@ -170,9 +170,9 @@ _LIVE_MASTERS: weakref.WeakSet[Any] = weakref.WeakSet()
 
 
 def close_all_masters() -> None:
-    """Free the FMU instances of every live master (they stay usable: ``run`` re-creates
-    nothing, so call this only when done). Test sessions call it before their plugins are
-    torn down; the atexit hook calls it at exit."""
+    """Free the FMU instances of every live master (a master stays usable: its next ``run``
+    instantiates them again). Test sessions call it before pytest's plugins are torn down;
+    the atexit hook calls it at exit."""
     for master in list(_LIVE_MASTERS):
         try:
             master.close()

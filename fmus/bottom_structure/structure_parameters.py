@@ -10,12 +10,10 @@ from __future__ import annotations
 
 import math
 
+from fmus.common.ports import STRUCTURE_INPUTS, STRUCTURE_OUTPUTS
 from fmus.common.variables import (
     Variable,
-    boolean_output,
     parameter,
-    real_input,
-    real_output,
 )
 
 SPLIT_ANGLE_MODELS = ("minimum_resistance", "constant")
@@ -183,40 +181,9 @@ PARAMETERS: tuple[Variable, ...] = (
     ),
 )
 
-INPUTS: tuple[Variable, ...] = (
-    real_input("penetration", "m", "penetration of the rock tip into the hull (>= 0)"),
-    real_input("contact_point_x", "m", "contact point x (body frame)"),
-    real_input("contact_point_y", "m", "contact point y (body frame)"),
-    real_input("contact_point_z", "m", "contact point z (body frame)"),
-    real_input(
-        "contact_velocity_x",
-        "m/s",
-        "x velocity of the hull material point at the contact relative to the seabed (body)",
-    ),
-    real_input(
-        "contact_velocity_y",
-        "m/s",
-        "y velocity of the hull material point at the contact relative to the seabed (body)",
-    ),
-    real_input(
-        "contact_velocity_z",
-        "m/s",
-        "z velocity of the hull material point at the contact relative to the seabed (body)",
-    ),
-)
-
-OUTPUTS: tuple[Variable, ...] = (
-    real_output("contact_force_x", "N", "contact force on the hull, x (body frame)"),
-    real_output("contact_force_y", "N", "contact force on the hull, y (body frame)"),
-    real_output("contact_force_z", "N", "contact force on the hull, z (body frame, down)"),
-    real_output("dissipated_energy", "J", "energy dissipated by plastic work and fracture"),
-    real_output("friction_energy", "J", "energy dissipated by friction rock/steel"),
-    real_output("damage_length", "m", "length (body x extent) of the damaged bottom"),
-    real_output("damage_width", "m", "width (body y extent) of the damaged bottom"),
-    real_output("max_penetration", "m", "largest penetration reached so far"),
-    real_output("split_angle", "rad", "split angle of the torn plating (last step)"),
-    boolean_output("inner_bottom_breached", "true once the inner bottom has been torn"),
-)
+#: the ports every structural FMU shares (DESIGN.md section 2), defined in fmus.common.ports
+INPUTS: tuple[Variable, ...] = STRUCTURE_INPUTS
+OUTPUTS: tuple[Variable, ...] = STRUCTURE_OUTPUTS
 
 VARIABLES: tuple[Variable, ...] = PARAMETERS + INPUTS + OUTPUTS
 

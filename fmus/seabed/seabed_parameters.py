@@ -14,11 +14,11 @@ from __future__ import annotations
 import importlib.util
 import math
 
+from fmus.common.ports import pose_inputs
 from fmus.common.variables import (
     Variable,
     boolean_output,
     parameter,
-    real_input,
     real_output,
 )
 from fmus.seabed.hull_mesh import BOW_SHAPES, STERN_SHAPES
@@ -194,20 +194,8 @@ if importlib.util.find_spec("fmus.seabed.soft_soil") is not None:
 else:  # pragma: no cover - only before the soil model exists
     SOIL_PARAMETERS = ()
 
-INPUTS: tuple[Variable, ...] = (
-    real_input("north", "m", "Body origin position, north (earth frame), from ShipDynamics"),
-    real_input("east", "m", "Body origin position, east (earth frame), from ShipDynamics"),
-    real_input("down", "m", "Body origin position, down (earth frame), from ShipDynamics"),
-    real_input("roll", "rad", "Roll angle phi (zyx Euler), from ShipDynamics"),
-    real_input("pitch", "rad", "Pitch angle theta (zyx Euler), from ShipDynamics"),
-    real_input("yaw", "rad", "Yaw angle psi (zyx Euler), from ShipDynamics"),
-    real_input("surge_velocity", "m/s", "Body-frame velocity u, from ShipDynamics"),
-    real_input("sway_velocity", "m/s", "Body-frame velocity v, from ShipDynamics"),
-    real_input("heave_velocity", "m/s", "Body-frame velocity w, from ShipDynamics"),
-    real_input("roll_rate", "rad/s", "Body-frame angular velocity p, from ShipDynamics"),
-    real_input("pitch_rate", "rad/s", "Body-frame angular velocity q, from ShipDynamics"),
-    real_input("yaw_rate", "rad/s", "Body-frame angular velocity r, from ShipDynamics"),
-)
+#: the 12 pose/velocity outputs of ShipDynamics, same names (fmus.common.ports)
+INPUTS: tuple[Variable, ...] = pose_inputs()
 INPUT_NAMES = tuple(v.name for v in INPUTS)
 
 OUTPUTS: tuple[Variable, ...] = (

@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 
 from fmus.common.constants import SEAWATER_DENSITY
+from fmus.common.ports import pose_outputs
 from fmus.common.variables import Variable, parameter, real_input, real_output
 
 NAN = math.nan
@@ -305,18 +306,7 @@ OUTPUT_NAMES: tuple[str, ...] = (
 )  # fmt: skip
 
 OUTPUTS: tuple[Variable, ...] = (
-    real_output("north", "m", "north position of the body origin (NED)"),
-    real_output("east", "m", "east position of the body origin (NED)"),
-    real_output("down", "m", "down position of the body origin (0 = initial equilibrium)"),
-    real_output("roll", "rad", "roll angle (zyx Euler)"),
-    real_output("pitch", "rad", "pitch angle (zyx Euler, bow up positive)"),
-    real_output("yaw", "rad", "heading (zyx Euler, 0 = north)"),
-    real_output("surge_velocity", "m/s", "body-frame velocity of the origin, x"),
-    real_output("sway_velocity", "m/s", "body-frame velocity of the origin, y"),
-    real_output("heave_velocity", "m/s", "body-frame velocity of the origin, z"),
-    real_output("roll_rate", "rad/s", "body-frame angular velocity p"),
-    real_output("pitch_rate", "rad/s", "body-frame angular velocity q"),
-    real_output("yaw_rate", "rad/s", "body-frame angular velocity r"),
+    *pose_outputs(),  # the 12 pose/velocity ports of DESIGN.md section 2 (fmus.common.ports)
     real_output("kinetic_energy", "J", "kinetic energy 0.5 nu^T (M_RB + M_A) nu"),
     real_output("potential_energy", "J", "restoring (hydrostatic) energy above the equilibrium"),
     real_output(

@@ -50,17 +50,3 @@ def toy_scenario_text(mass: Path, spring: Path, **master: object) -> str:
         "x0 = 0.1",
     ]
     return "\n".join(lines) + "\n"
-
-
-@pytest.fixture(scope="session", autouse=True)
-def _free_fmu_instances_at_session_end():
-    """Free every live master's FMU instances when the session ends, before pytest tears
-    down its plugins: freeing pythonfmu instances from the atexit hook after pytest's
-    faulthandler plugin was torn down aborted the process ('corrupted double-linked list')
-    in about half of the runs of some test combinations."""
-    yield
-    from orchestrator.master import close_all_masters
-    from orchestrator.run import close_masters
-
-    close_masters()
-    close_all_masters()

@@ -147,7 +147,11 @@ def plot_results(
         axes[0].plot(t, pen, label="penetration")
     clear = _col(ts, seabed, "clearance")
     if clear is not None:
-        axes[0].plot(t, clear, "--", label="clearance")
+        from fmus.seabed.contact_search import CLEARANCE_NO_HULL
+
+        # the reporting cap (no hull above the rock tip) is not a distance: leave it out
+        shown = np.where(np.asarray(clear) >= CLEARANCE_NO_HULL, np.nan, clear)
+        axes[0].plot(t, shown, "--", label="clearance (hull above the rock tip)")
     mp = _col(ts, structure, "max_penetration")
     if mp is not None:
         axes[0].plot(t, mp, ":", label="max penetration")
@@ -161,6 +165,16 @@ def plot_results(
             axes[2].plot(t, f / 1e6, label=f"soil force {c}")
     axes[1].set_ylabel("contact force [MN]\n(body frame)")
     axes[2].set_ylabel("soil force [MN]\n(body frame)")
+    if not axes[2].get_legend_handles_labels()[0]:
+        axes[2].text(
+            0.5,
+            0.5,
+            "no soil reaction (rock or no soil contact)",
+            ha="center",
+            va="center",
+            transform=axes[2].transAxes,
+            color="0.4",
+        )
     axes[2].set_xlabel("time [s]")
     for a in axes:
         a.grid(True, alpha=0.3)

@@ -27,6 +27,7 @@ sys.path.insert(0, str(ROOT))
 
 from orchestrator.sweep import Sweep, load_sweep  # noqa: E402
 from orchestrator.sweep_runner import _task, default_runner, execute_case  # noqa: E402
+from orchestrator.sweep_worker import CloseMastersPlugin  # noqa: E402
 
 
 def _tasks(sweep: Sweep, n: int, direct: bool) -> list[dict]:
@@ -50,6 +51,7 @@ def throughput(sweep: Sweep, workers: int, n: int, direct: bool) -> tuple[float,
         silence_logs=logging.ERROR,
     )
     client = Client(cluster)
+    client.register_plugin(CloseMastersPlugin(), name=CloseMastersPlugin.name)
     startup = time.perf_counter() - t0
     try:
         tasks = _tasks(sweep, n, direct)
@@ -68,9 +70,11 @@ def throughput(sweep: Sweep, workers: int, n: int, direct: bool) -> tuple[float,
     finally:
         client.close()
         cluster.close()
-    bad = [r["record"]["case_id"] for r in results if r["record"]["status"] != "complete"]
+    bad = [r["record"] for r in results if r["record"]["status"] != "complete"]
     if bad:
-        print(f"  warning: cases not complete: {', '.join(bad)}")
+        print(
+            f"  warning: {len(bad)} cases not complete, e.g. {bad[0]['case_id']}: {bad[0]['error']}"
+        )
     records = [r["record"] for r in results]
     share = sum(r["cpu_time"] for r in records) / sum(r["wall_time"] for r in records)
     return startup, n / elapsed, share

@@ -682,6 +682,12 @@ def _run_dask(
                 ) from None
         ran = 0
         try:
+            try:
+                from orchestrator.sweep_worker import CloseMastersPlugin
+
+                client.register_plugin(CloseMastersPlugin(), name=CloseMastersPlugin.name)
+            except Exception as error:  # an old or restricted cluster: results are unaffected
+                log.info("worker plugin not registered: %s", error)
             threads = {w.get("nthreads", 1) for w in client.scheduler_info()["workers"].values()}
             if max(threads, default=1) > 1:
                 log.warning(

@@ -180,5 +180,28 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
 
 
+def entry_point() -> None:  # pragma: no cover - process exit
+    """The ``groundsim`` console script: ``main``, then exit without native teardown.
+
+    pythonfmu's shared library tears down its own threads and static objects when the
+    process exits; in about one run in five here that raced with the interpreter's
+    finalisation and aborted an otherwise complete run ("corrupted double-linked list",
+    exit status 134) after every result was written. So the console script frees the FMU
+    instances, flushes its streams and leaves with ``os._exit``: the exit status is the
+    run's, and no file is left half-written (results are written atomically before this).
+    """
+    import os
+
+    code = main()
+    try:
+        from orchestrator.master import close_all_masters
+
+        close_all_masters()
+    finally:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(code)
+
+
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    entry_point()

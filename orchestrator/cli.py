@@ -180,19 +180,18 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
 
 
-def entry_point() -> None:  # pragma: no cover - process exit
-    """The ``groundsim`` console script: ``main``, then exit without native teardown.
+def exit_without_native_teardown(code: int) -> None:  # pragma: no cover - process exit
+    """Free the FMU instances, flush, and end the process with ``code`` via ``os._exit``.
 
     pythonfmu's shared library tears down its own threads and static objects when the
     process exits; in about one run in five here that raced with the interpreter's
     finalisation and aborted an otherwise complete run ("corrupted double-linked list",
-    exit status 134) after every result was written. So the console script frees the FMU
-    instances, flushes its streams and leaves with ``os._exit``: the exit status is the
-    run's, and no file is left half-written (results are written atomically before this).
+    exit status 134) after every result was written. Scripts that load FMUs (the console
+    script, the validation and benchmark drivers) end through this instead. Results are
+    written atomically before, so nothing is left half-written.
     """
     import os
 
-    code = main()
     try:
         from orchestrator.master import close_all_masters
 
@@ -201,6 +200,11 @@ def entry_point() -> None:  # pragma: no cover - process exit
         sys.stdout.flush()
         sys.stderr.flush()
         os._exit(code)
+
+
+def entry_point() -> None:  # pragma: no cover - process exit
+    """The ``groundsim`` console script: ``main``, then exit without native teardown."""
+    exit_without_native_teardown(main())
 
 
 if __name__ == "__main__":  # pragma: no cover

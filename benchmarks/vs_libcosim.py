@@ -71,7 +71,9 @@ def clocks(fn):
 def libcosim_engine(config: Path, end: float) -> tuple[float, float]:
     """(CPU, wall) of libcosim's ``simulate_until`` alone (loading and instantiation before)."""
     from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
 
+    log_output_level(CosimLogLevel.WARNING)  # the default level logs every FMI call
     ex = CosimExecution.from_osp_config_file(str(config))
     cpu, wall, ok = clocks(lambda: ex.simulate_until(round(end * 1e9)))
     if not ok:

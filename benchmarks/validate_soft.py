@@ -14,8 +14,9 @@ Runs the full coupled FMU co-simulation (fmpy master, not the direct mode):
 Writes PNG figures into docs/figures/ and prints the tables (Markdown). Options:
 ``--sensitivity`` adds the other pore-pressure drives and two other sands (test 1 at 1:12, test
 2 at 1:11); ``--mesh-study`` adds the hull-mesh convergence study; ``--update-docs`` rewrites
-the generated block of docs/validation_soft.md. The default run takes 2-4 min on the 2-core
-development machine (4 + 1 runs); ``--sensitivity --mesh-study`` about 10 min more.
+the generated block of docs/validation_soft.md. On the shared 2-core development machine the
+default run (4 + 1 runs) takes about 1 min when it is quiet and up to 6 min under load;
+``--sensitivity --mesh-study`` makes it 5 min (13 min under load).
 
     python benchmarks/validate_soft.py [--sensitivity] [--mesh-study] [--update-docs]
 """

@@ -39,3 +39,26 @@ def _free_fmu_instances_at_session_end():
 
     close_masters()
     close_all_masters()
+
+
+_EXIT_STATUS: list[int] = []
+
+
+def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:
+    _EXIT_STATUS.append(int(exitstatus))
+
+
+@pytest.hookimpl(trylast=True)
+def pytest_unconfigure(config: pytest.Config) -> None:
+    """End the test process with pytest's own exit status, skipping native teardown.
+
+    pythonfmu's shared library tears down its Python state and threads when the process
+    exits (the teardown NTNU-IHB/PythonFMU#213 reworked); after a session that loaded many
+    FMUs that raced the interpreter's finalisation now and then and aborted the process
+    ("corrupted double-linked list", status 134) after every test had passed and the summary
+    was printed. The FMU instances are freed above; the status is pytest's, unchanged.
+    """
+    if _EXIT_STATUS and not getattr(config, "workerinput", None):
+        from orchestrator.cli import exit_without_native_teardown
+
+        exit_without_native_teardown(_EXIT_STATUS[-1])

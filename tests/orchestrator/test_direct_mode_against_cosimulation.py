@@ -98,8 +98,20 @@ def test_iterative_gauss_seidel_is_closer_than_gauss_seidel_at_the_same_step(sho
         assert e_igs["ShipDynamics.down"] < 0.75 * e_gs["ShipDynamics.down"]
 
 
+#: examples whose energy balance is not defined, and why (they are exempt from the 1 % rule)
+NO_ENERGY_BALANCE = {
+    # the towing carriage (the removed surge coupling of the soil force) does work that no
+    # FMU outputs, so the ship's books cannot close (docs/validation_soft.md)
+    "soft_grounding_model_test": "prescribed-speed carriage: its work is not recorded",
+}
+
+
 def _scenario_examples() -> list[Path]:
-    return sorted(p for p in EXAMPLES.glob("*.toml") if "[master]" in p.read_text())
+    return sorted(
+        p
+        for p in EXAMPLES.glob("*.toml")
+        if "[master]" in p.read_text() and p.stem not in NO_ENERGY_BALANCE
+    )
 
 
 @pytest.mark.parametrize("path", _scenario_examples(), ids=lambda p: p.stem)

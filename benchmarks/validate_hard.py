@@ -675,7 +675,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     md.append(
         "\n### Ship-side model terms: restoring, damping, resistance, propulsion (direct mode)\n"
     )
-    ct0 = 2.093e-3  # total resistance coefficient the ship model derives (theory_ship_dynamics §7)
+    ct0 = 2.093e-3  # total resistance coefficient the ship model derives (docs/theory.md §3.7)
     variants = {
         "baseline": {},
         "GM_T 1.0 m": {"ship.gm_transverse": 1.0},

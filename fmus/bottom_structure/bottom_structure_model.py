@@ -2,7 +2,7 @@
 
 FMI-free: the BottomStructure FMU adapter and the orchestrator's direct mode both use
 ``BottomStructureModel``. The derivation of every term and the source of every constant are in
-docs/theory_bottom_structure.md; the section numbers quoted below refer to that document.
+docs/theory.md §6; the section numbers quoted below refer to that document.
 
 Frames: body frame of DESIGN.md section 2 (x forward, y starboard, z down). The rock axis is
 taken along body z (roll and pitch are small while aground). ``contact_velocity`` is the

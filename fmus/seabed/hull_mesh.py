@@ -6,7 +6,7 @@ z = -(D - T).
 
 Two sources of a hull:
 
-- ``generate_hull``: a plausible closed hull from main particulars (docs/theory_seabed_contact.md
+- ``generate_hull``: a plausible closed hull from main particulars (docs/theory.md §4
   section 1): transverse sections with a flat bottom and a bilge radius amidships, waterlines
   fined toward bow and stern, the length of the parallel middle body solved so that the
   displaced volume equals Cb L B T; a V-bow (flat bottom + plane sides, Pedersen 1994 Fig. 2)

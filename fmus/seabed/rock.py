@@ -2,7 +2,7 @@
 
 Tip at (north, east, depth) in the earth frame (NED, depth below still water, so the tip's
 earth-frame ``down`` coordinate is ``depth``). Radius at a distance z below the tip (Taimuri
-et al. 2022, section 4; derivation in docs/theory_seabed_contact.md section 2):
+et al. 2022, section 4; derivation in docs/theory.md §4 section 2):
 
     r(z) = sqrt(R^2 - (R - z)^2)                          for 0 <= z <= R (1 - sin phi)
     r(z) = R cos(phi) + (z - R (1 - sin phi)) tan(phi)    for z >  R (1 - sin phi)

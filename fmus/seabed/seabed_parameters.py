@@ -6,7 +6,7 @@ Defaults: the hard-grounding reference case of validation/README.md section 3 (L
 B 32.2 m, T 11.0 m, Cb 0.80; rock tip 20 m ahead of the FP at north = 174/2 + 20 = 107 m,
 5.0 m to starboard, 1.5 m above the keel = depth 9.5 m, tip radius 1.0 m, semi-apex 45 deg).
 Depth 17.0 m and bilge radius 2.0 m are not given there: typical of a 174 m product tanker
-(docs/theory_seabed_contact.md section 1).
+(docs/theory.md §4 section 1).
 """
 
 from __future__ import annotations

@@ -8,7 +8,7 @@ model for an idealised V-bow (bottom + plane sides) and a bulb; here every hull 
 below the sea-bed surface carries a local normal pressure on its buried fraction w_i of the area
 (linear in the bed level between its corners, so the reaction is continuous in the pose), so
 any hull shape works.
-Derivations, assumptions and the source of every constant: docs/theory_soft_soil.md.
+Derivations, assumptions and the source of every constant: docs/theory.md §5.
 
 Per buried panel i (centroid r_i, unit outward normal n_i, area A_i, body frame):
 

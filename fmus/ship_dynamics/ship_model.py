@@ -1,4 +1,4 @@
-"""6-DoF ship external dynamics, FMI-free (DESIGN.md section 3.1; docs/theory_ship_dynamics.md).
+"""6-DoF ship external dynamics, FMI-free (DESIGN.md section 3.1; docs/theory.md §3).
 
     (M_RB + M_A) nu_dot + C_RB(nu) nu + g(eta) = tau_hydro + tau_thrust + tau_contact + tau_ext
     eta_dot = J(eta) nu

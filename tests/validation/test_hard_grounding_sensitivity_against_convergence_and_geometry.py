@@ -11,7 +11,7 @@ convergence order, the rock geometry and Coulomb friction.
   cos φ − (1 − sin φ) tan φ = 0.414 at φ = 45°), so the damage width must grow with R, by at
   least half that geometric rate (the penetration itself changes a little with R).
 - Friction (direct mode): Coulomb friction only adds resistance (friction factor
-  1 + μ √(1 − s²)/s ≥ 1, docs/theory_bottom_structure.md §4), so the distance travelled over
+  1 + μ √(1 − s²)/s ≥ 1, docs/theory.md §6.4), so the distance travelled over
   the rock must fall and the friction energy rise strictly with μ.
 - Split angle (direct mode): the minimum-resistance angle follows the penetration (not a
   constant, Taimuri et al.): over the torn phase it must vary by more than 5°, and stay inside

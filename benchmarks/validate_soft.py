@@ -14,7 +14,7 @@ Runs the full coupled FMU co-simulation (fmpy master, not the direct mode):
 Writes PNG figures into docs/figures/ and prints the tables (Markdown). Options:
 ``--sensitivity`` adds the other pore-pressure drives and two other sands (test 1 at 1:12, test
 2 at 1:11); ``--mesh-study`` adds the hull-mesh convergence study; ``--update-docs`` rewrites
-the generated block of docs/validation_soft.md. On the shared 2-core development machine the
+the generated block of docs/validation.md (chapter 1). On the shared 2-core development machine the
 default run (4 + 1 runs) takes about 1 min when it is quiet and up to 6 min under load;
 ``--sensitivity --mesh-study`` makes it 5 min (13 min under load).
 
@@ -42,7 +42,7 @@ from orchestrator.scenario import Scenario, load_scenario  # noqa: E402
 TEST1 = ROOT / "examples" / "soft_grounding_test1.toml"
 MODEL_TEST = ROOT / "examples" / "soft_grounding_model_test.toml"
 FIGURES = ROOT / "docs" / "figures"
-DOC = ROOT / "docs" / "validation_soft.md"
+DOC = ROOT / "docs" / "validation.md"
 BEGIN, END = "<!-- validate_soft:begin -->", "<!-- validate_soft:end -->"
 
 #: Pedersen (1994) Table 1, tests 1 and 2 (README section 1): test, impact velocity [m/s],
@@ -408,23 +408,23 @@ def main(argv: list[str] | None = None) -> int:
     FIGURES.mkdir(parents=True, exist_ok=True)
     t_start = time.perf_counter()
     base = load_scenario(TEST1)
-    out = ["### Large-scale tests (Table 1), FMI co-simulation", ""]
+    out = ["#### Large-scale tests (Table 1), FMI co-simulation", ""]
     print("\n".join(out))
     lines, runs, holds = large_scale_table(base)
     out += lines
     figure_stopping(runs, FIGURES / "validation_soft_stopping.png")
     figure_histories(runs, FIGURES / "validation_soft_histories.png")
-    out += ["", "### Model test (section 2), FMI co-simulation", ""]
+    out += ["", "#### Model test (section 2), FMI co-simulation", ""]
     print("\n".join(out[-3:]))
     lines, h, mt_holds = model_test()
     out += lines
     figure_model_test(h, FIGURES / "validation_soft_model_test.png")
     if args.sensitivity:
-        out += ["", "### Sensitivity: pore-pressure drive and sand (FMI co-simulation)", ""]
+        out += ["", "#### Sensitivity: pore-pressure drive and sand (FMI co-simulation)", ""]
         print("\n".join(out[-3:]))
         out += sensitivity_table(base)
     if args.mesh_study:
-        out += ["", "### Hull-mesh convergence (FMI co-simulation, default drive and sand)", ""]
+        out += ["", "#### Hull-mesh convergence (FMI co-simulation, default drive and sand)", ""]
         print("\n".join(out[-3:]))
         lines, study = mesh_study(base)
         out += lines

@@ -101,7 +101,7 @@ def test_iterative_gauss_seidel_is_closer_than_gauss_seidel_at_the_same_step(sho
 #: examples whose energy balance is not defined, and why (they are exempt from the 1 % rule)
 NO_ENERGY_BALANCE = {
     # the towing carriage (the removed surge coupling of the soil force) does work that no
-    # FMU outputs, so the ship's books cannot close (docs/validation_soft.md)
+    # FMU outputs, so the ship's books cannot close (docs/validation.md (chapter 1))
     "soft_grounding_model_test": "prescribed-speed carriage: its work is not recorded",
 }
 

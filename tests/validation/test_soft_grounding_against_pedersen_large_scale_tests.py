@@ -6,7 +6,7 @@ the stopping distances computed for the two slope ends, or the nearer end within
 
 Only test 2 is asserted: with the converged hull mesh groundsim over-predicts test 1 by about
 50 % (14.4 and 15.8 m against 9.6 m), so that goal does NOT hold and has no test here; see
-docs/validation_soft.md. The runs are cut at 11 s simulated (the ship is stopped after 8-9 s)
+docs/validation.md (chapter 1). The runs are cut at 11 s simulated (the ship is stopped after 8-9 s)
 to keep the test short; the stopping distance does not depend on the end time once
 the surge speed has fallen below 0.05 m/s, which is asserted.
 """

@@ -31,7 +31,8 @@ from typing import Any
 
 import numpy as np
 
-from fmus.bottom_structure.structure_parameters import OUTPUT_NAMES, VARIABLES
+from fmus.bottom_structure.structure_parameters import VARIABLES
+from fmus.common.damage import DamageRecord
 from fmus.common.variables import ParameterError, check_parameters
 
 #: Zhang's concertina fold-length coefficient, H = 0.8383 (b1 b2 t)^(1/3) (DESIGN.md 3.4)
@@ -160,7 +161,7 @@ def parse_girder_positions(text: str, hull_breadth: float) -> tuple[float, ...]:
     return tuple(sorted(positions))
 
 
-class BottomStructureModel:
+class BottomStructureModel(DamageRecord):
     """Upper-bound double-bottom resistance with a damage-path memory.
 
     ``force`` evaluates the contact force from the committed state (no state change);
@@ -225,73 +226,29 @@ class BottomStructureModel:
 
     # --- state ---------------------------------------------------------------------------
     def reset(self) -> None:
-        self.started = False
-        self.x_min = self.x_max = self.y_min = self.y_max = 0.0
-        self.max_penetration = 0.0
-        self.dissipated_energy = 0.0
-        self.friction_energy = 0.0
-        self.split_angle = math.pi / 6.0 if self.constant_split is None else self.constant_split
-        self.breached = False
+        self.reset_damage(
+            split_angle=math.pi / 6.0 if self.constant_split is None else self.constant_split
+        )
         self.crushed_floors: list[int] = []
         self.engaged_floors: list[int] = []
         self.failed_girders: list[int] = []
-        self.force_vector = [0.0, 0.0, 0.0]
         self._cache_key = None
 
     def get_state(self) -> dict[str, Any]:
-        return {
-            "started": self.started,
-            "x_min": self.x_min,
-            "x_max": self.x_max,
-            "y_min": self.y_min,
-            "y_max": self.y_max,
-            "max_penetration": self.max_penetration,
-            "dissipated_energy": self.dissipated_energy,
-            "friction_energy": self.friction_energy,
-            "split_angle": self.split_angle,
-            "breached": self.breached,
-            "crushed_floors": list(self.crushed_floors),
-            "engaged_floors": list(self.engaged_floors),
-            "failed_girders": list(self.failed_girders),
-            "force_vector": list(self.force_vector),
-        }
+        state = self.damage_state()
+        state.update(
+            crushed_floors=list(self.crushed_floors),
+            engaged_floors=list(self.engaged_floors),
+            failed_girders=list(self.failed_girders),
+        )
+        return state
 
     def set_state(self, state: dict[str, Any]) -> None:
-        self.started = bool(state["started"])
-        for name in (
-            "x_min",
-            "x_max",
-            "y_min",
-            "y_max",
-            "max_penetration",
-            "dissipated_energy",
-            "friction_energy",
-            "split_angle",
-        ):
-            setattr(self, name, float(state[name]))
-        self.breached = bool(state["breached"])
+        self.set_damage_state(state)
         self.crushed_floors = [int(k) for k in state["crushed_floors"]]
         self.engaged_floors = [int(k) for k in state["engaged_floors"]]
         self.failed_girders = [int(k) for k in state["failed_girders"]]
-        self.force_vector = [float(f) for f in state["force_vector"]]
         self._cache_key = None
-
-    def outputs(self) -> dict[str, float | bool]:
-        fx, fy, fz = self.force_vector
-        values: dict[str, float | bool] = {
-            "contact_force_x": fx,
-            "contact_force_y": fy,
-            "contact_force_z": fz,
-            "dissipated_energy": self.dissipated_energy,
-            "friction_energy": self.friction_energy,
-            "damage_length": self.x_max - self.x_min if self.started else 0.0,
-            "damage_width": self.y_max - self.y_min if self.started else 0.0,
-            "max_penetration": self.max_penetration,
-            "split_angle": self.split_angle,
-            "inner_bottom_breached": self.breached,
-        }
-        assert tuple(values) == OUTPUT_NAMES
-        return values
 
     # --- geometry helpers ----------------------------------------------------------------
     def radius(self, z: float) -> float:
@@ -505,8 +462,7 @@ class BottomStructureModel:
             penetration, contact_point, contact_velocity
         )
         self.force_vector = [fx, fy, fz]
-        self.dissipated_energy += p_n * dt
-        self.friction_energy += p_f * dt
+        self.add_energy(p_n, p_f, dt)
         d = float(penetration)
         self._cache_key = None
         if d <= 0.0:
@@ -517,17 +473,7 @@ class BottomStructureModel:
             return
         self.split_angle = theta
         x, y = float(contact_point[0]), float(contact_point[1])
-        if not self.started:
-            self.started = True
-            self.x_min, self.x_max = x - r_o, x + r_o
-            self.y_min, self.y_max = y - r_o, y + r_o
-        else:
-            self.x_min = min(self.x_min, x - r_o)
-            self.x_max = max(self.x_max, x + r_o)
-            self.y_min = min(self.y_min, y - r_o)
-            self.y_max = max(self.y_max, y + r_o)
-        if d > self.max_penetration:
-            self.max_penetration = d
+        self.record_footprint(x, y, r_o, d)
         if not self.breached and d - self.height >= self.rupture_deflection(y):
             self.breached = True
         for j, yg in enumerate(self.girders):

@@ -31,8 +31,9 @@ from typing import Any
 
 import numpy as np
 
+from fmus.common.damage import DamageRecord
 from fmus.common.variables import ParameterError, check_parameters
-from fmus.tabulated_structure.tabulated_parameters import OUTPUT_NAMES, VARIABLES
+from fmus.tabulated_structure.tabulated_parameters import VARIABLES
 
 #: the bundled synthetic example table (see its header for how it was generated)
 EXAMPLE_TABLE = Path(__file__).resolve().parent / "example_lsdyna_table.csv"
@@ -114,7 +115,7 @@ def read_table(path: str | Path) -> dict[str, list[float]]:
     return columns
 
 
-class TabulatedStructureModel:
+class TabulatedStructureModel(DamageRecord):
     """Resistance from a table; API identical to ``BottomStructureModel``."""
 
     def __init__(self, parameters: dict[str, Any]) -> None:
@@ -135,58 +136,15 @@ class TabulatedStructureModel:
         self.reset()
 
     def reset(self) -> None:
-        self.started = False
-        self.x_min = self.x_max = self.y_min = self.y_max = 0.0
-        self.max_penetration = 0.0
-        self.dissipated_energy = 0.0
-        self.friction_energy = 0.0
-        self.split_angle = 0.0
-        self.breached = False
-        self.force_vector = [0.0, 0.0, 0.0]
+        self.reset_damage(split_angle=0.0)
         self._cache_key = None
-
-    _FLOATS = (
-        "x_min",
-        "x_max",
-        "y_min",
-        "y_max",
-        "max_penetration",
-        "dissipated_energy",
-        "friction_energy",
-        "split_angle",
-    )
 
     def get_state(self) -> dict[str, Any]:
-        state: dict[str, Any] = {name: getattr(self, name) for name in self._FLOATS}
-        state.update(
-            started=self.started, breached=self.breached, force_vector=list(self.force_vector)
-        )
-        return state
+        return self.damage_state()
 
     def set_state(self, state: dict[str, Any]) -> None:
-        for name in self._FLOATS:
-            setattr(self, name, float(state[name]))
-        self.started = bool(state["started"])
-        self.breached = bool(state["breached"])
-        self.force_vector = [float(f) for f in state["force_vector"]]
+        self.set_damage_state(state)
         self._cache_key = None
-
-    def outputs(self) -> dict[str, float | bool]:
-        fx, fy, fz = self.force_vector
-        values: dict[str, float | bool] = {
-            "contact_force_x": fx,
-            "contact_force_y": fy,
-            "contact_force_z": fz,
-            "dissipated_energy": self.dissipated_energy,
-            "friction_energy": self.friction_energy,
-            "damage_length": self.x_max - self.x_min if self.started else 0.0,
-            "damage_width": self.y_max - self.y_min if self.started else 0.0,
-            "max_penetration": self.max_penetration,
-            "split_angle": self.split_angle,
-            "inner_bottom_breached": self.breached,
-        }
-        assert tuple(values) == OUTPUT_NAMES
-        return values
 
     def table_values(self, penetration: float) -> tuple[float, float, float, float, float]:
         """(horizontal_force, vertical_force, friction_fraction, split_angle, damage_width)
@@ -243,24 +201,12 @@ class TabulatedStructureModel:
             penetration, contact_point, contact_velocity
         )
         self.force_vector = [fx, fy, fz]
-        self.dissipated_energy += p_d * dt
-        self.friction_energy += p_f * dt
+        self.add_energy(p_d, p_f, dt)
         self._cache_key = None
         d = float(penetration)
         if d <= 0.0:
             return
         self.split_angle = theta
-        x, y = float(contact_point[0]), float(contact_point[1])
-        half = 0.5 * width
-        if not self.started:
-            self.started = True
-            self.x_min, self.x_max, self.y_min, self.y_max = x - half, x + half, y - half, y + half
-        else:
-            self.x_min = min(self.x_min, x - half)
-            self.x_max = max(self.x_max, x + half)
-            self.y_min = min(self.y_min, y - half)
-            self.y_max = max(self.y_max, y + half)
-        if d > self.max_penetration:
-            self.max_penetration = d
+        self.record_footprint(float(contact_point[0]), float(contact_point[1]), 0.5 * width, d)
         if d >= self.breach_penetration:
             self.breached = True

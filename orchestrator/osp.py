@@ -193,6 +193,24 @@ def _group_element(parent: ET.Element, group: VariableGroup) -> None:
         _group_element(el, child)
 
 
+def base_unit_attributes(unit: Any) -> dict[str, str]:
+    """BaseUnit attributes (SI exponents, factor, offset) of an fmpy ``Unit`` for the OSP and
+    SSP unit definitions, which spell them as FMI 2.0 does."""
+    b = unit.baseUnit
+    if b is None:
+        return {}
+    attrs = {
+        k: str(getattr(b, k))
+        for k in ("kg", "m", "s", "A", "K", "mol", "cd", "rad")
+        if getattr(b, k)
+    }
+    if b.factor != 1.0:
+        attrs["factor"] = repr(float(b.factor))
+    if b.offset != 0.0:
+        attrs["offset"] = repr(float(b.offset))
+    return attrs
+
+
 def osp_model_description_xml(model_description: Any) -> str:
     """The ``<modelName>_OspModelDescription.xml`` text of an FMU (fmpy model description)."""
     root = ET.Element(f"{{{OSP_MD_NS}}}OspModelDescription", version="1.0")
@@ -205,17 +223,7 @@ def osp_model_description_xml(model_description: Any) -> str:
                 continue
             unit_el = ET.SubElement(units_el, f"{{{OSP_MD_NS}}}Unit", name=u.name)
             if u.baseUnit is not None:
-                b = u.baseUnit
-                attrs = {
-                    k: str(getattr(b, k))
-                    for k in ("kg", "m", "s", "A", "K", "mol", "cd", "rad")
-                    if getattr(b, k)
-                }
-                if b.factor != 1.0:
-                    attrs["factor"] = repr(float(b.factor))
-                if b.offset != 0.0:
-                    attrs["offset"] = repr(float(b.offset))
-                ET.SubElement(unit_el, f"{{{OSP_MD_NS}}}BaseUnit", attrs)
+                ET.SubElement(unit_el, f"{{{OSP_MD_NS}}}BaseUnit", base_unit_attributes(u))
     groups_el = ET.SubElement(root, f"{{{OSP_MD_NS}}}VariableGroups")
     for g in groups:
         _group_element(groups_el, g)

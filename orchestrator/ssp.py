@@ -37,6 +37,7 @@ from xml.etree import ElementTree as ET
 from orchestrator.osp import (
     InteropError,
     SystemSpec,
+    base_unit_attributes,
     exact_ns,
     format_value,
     system_spec,
@@ -141,19 +142,7 @@ def ssd_xml(system: SystemSpec, sources: Mapping[str, str], master: Mapping[str,
     for name in sorted(n for n in used if n and n in units):
         u = units[name]
         unit_el = ET.SubElement(units_el, _q("ssc", "Unit"), name=name)
-        b = u.baseUnit
-        attrs = {}
-        if b is not None:
-            attrs = {
-                k: str(getattr(b, k))
-                for k in ("kg", "m", "s", "A", "K", "mol", "cd", "rad")
-                if getattr(b, k)
-            }
-            if b.factor != 1.0:
-                attrs["factor"] = repr(float(b.factor))
-            if b.offset != 0.0:
-                attrs["offset"] = repr(float(b.offset))
-        ET.SubElement(unit_el, _q("ssc", "BaseUnit"), attrs)
+        ET.SubElement(unit_el, _q("ssc", "BaseUnit"), base_unit_attributes(u))
     exp = ET.SubElement(
         root,
         _q("ssd", "DefaultExperiment"),

@@ -15,6 +15,18 @@ from __future__ import annotations
 from typing import Any
 
 from fmus.common.ports import STRUCTURE_OUTPUTS
+from fmus.common.variables import parameter
+
+#: the parameter every structural model uses to fade its resistance out near zero sliding
+#: speed, so that nothing divides by a speed that goes to zero as the ship stops
+VELOCITY_REGULARISATION = parameter(
+    "velocity_regularisation",
+    0.01,
+    "m/s",
+    "speed below which the resistance fades smoothly to zero (no division by speed)",
+    minimum=0.0,
+    min_exclusive=True,
+)
 
 _OUTPUT_NAMES = tuple(v.name for v in STRUCTURE_OUTPUTS)
 

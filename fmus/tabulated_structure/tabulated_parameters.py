@@ -6,6 +6,7 @@ own package and fmus/common; tests/bottom_structure checks that both lists stay 
 
 from __future__ import annotations
 
+from fmus.common.damage import VELOCITY_REGULARISATION
 from fmus.common.ports import STRUCTURE_INPUTS, STRUCTURE_OUTPUTS
 from fmus.common.variables import (
     Variable,
@@ -29,14 +30,7 @@ PARAMETERS: tuple[Variable, ...] = (
         minimum=0.0,
         min_exclusive=True,
     ),
-    parameter(
-        "velocity_regularisation",
-        0.01,
-        "m/s",
-        "speed below which the resistance fades smoothly to zero (no division by speed)",
-        minimum=0.0,
-        min_exclusive=True,
-    ),
+    VELOCITY_REGULARISATION,
 )
 
 #: the ports every structural FMU shares (DESIGN.md section 2), defined in fmus.common.ports

@@ -99,6 +99,7 @@ class IterativeGaussSeidel(CouplingAlgorithm):
             )
         self.input_rule = input_rule
         self._integrating: tuple[bool, ...] | None = None
+        self._buffers: tuple[np.ndarray, np.ndarray] | None = None
         if not rtol >= 0.0 or not atol >= 0.0 or rtol + atol <= 0.0:
             raise ValueError(
                 f"iteration tolerances rtol = {rtol!r}, atol = {atol!r} are invalid: "
@@ -129,7 +130,14 @@ class IterativeGaussSeidel(CouplingAlgorithm):
         order = system.order
         integrating = self._integrates(system)
         states: list[Any] = []
-        start = system.real_signals.copy() if any(integrating) else None
+        start = newest = None
+        if any(integrating):
+            # two buffers reused across steps: the signals at t, and the newest during a blend
+            n = len(system.real_signals)
+            if self._buffers is None or len(self._buffers[0]) != n:
+                self._buffers = (np.empty(n), np.empty(n))
+            start, newest = self._buffers
+            np.copyto(start, system.real_signals)
         try:
             for inst in order:
                 states.append(inst.get_state())
@@ -145,7 +153,7 @@ class IterativeGaussSeidel(CouplingAlgorithm):
                         # the inputs are gathered from the signal buffer in place: blend it
                         # to the mean of t and t + h for this FMU only, then put it back
                         signals = system.real_signals
-                        newest = signals.copy()
+                        np.copyto(newest, signals)
                         signals += start
                         signals *= 0.5
                         inst.set_inputs()

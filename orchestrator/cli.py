@@ -31,6 +31,7 @@ from groundsim.orchestrator.fmu_build import build_all
 from groundsim.orchestrator.interop.host_env import HostEnvError, host_env
 from groundsim.orchestrator.interop.osp import export_osp
 from groundsim.orchestrator.interop.ssp import export_ssp
+from groundsim.orchestrator.results.folder import ResultsFolder, ResultsFolderError
 from groundsim.orchestrator.results.plots import plot_results
 from groundsim.orchestrator.results.store import read_results
 from groundsim.orchestrator.run import run_scenario
@@ -135,7 +136,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
         print(summary_table(result.summary))
     print(f"results in {out}")
     if not result.complete:
-        print(f"groundsim: run incomplete: {result.error}", file=sys.stderr)
+        print(f"groundsim: run {result.status}: {result.error}", file=sys.stderr)
         return EXIT_INCOMPLETE
     return 0
 
@@ -153,8 +154,12 @@ def _cmd_plot(args: argparse.Namespace) -> int:
             scenario = None  # the file changed since the run: plot without its particulars
     if len(ts) < 2:
         raise _UserError(f"{args.results}: fewer than two output rows, nothing to plot")
-    for path in plot_results(ts, args.results, scenario=scenario, summary=summary):
-        print(path)
+    folder = ResultsFolder(args.results).lock()  # not while a run replaces the folder
+    try:
+        for path in plot_results(ts, args.results, scenario=scenario, summary=summary):
+            print(path)
+    finally:
+        folder.close()
     return 0
 
 
@@ -345,7 +350,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     commands = {"run": _cmd_run, "plot": _cmd_plot, "build-fmus": _cmd_build}
     try:
         return commands.get(args.command, getattr(args, "func", None))(args)
-    except (ScenarioError, CouplingError, FmuLoadError, _UserError, FileNotFoundError) as error:
+    except (
+        ScenarioError,
+        CouplingError,
+        FmuLoadError,
+        ResultsFolderError,
+        _UserError,
+        FileNotFoundError,
+    ) as error:
         print(f"groundsim: error: {error}", file=sys.stderr)
         return EXIT_USAGE
     except KeyboardInterrupt:

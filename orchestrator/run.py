@@ -19,6 +19,7 @@ from groundsim.orchestrator.coupling import direct
 from groundsim.orchestrator.coupling.master import Master
 from groundsim.orchestrator.coupling.time_grid import steps_per_output
 from groundsim.orchestrator.fmu_build import ensure_fmus
+from groundsim.orchestrator.results.folder import ResultsFolder
 from groundsim.orchestrator.results.run_result import INCOMPLETE, RunResult, TimeSeries
 from groundsim.orchestrator.results.store import write_results
 from groundsim.orchestrator.results.summary import summarize
@@ -132,6 +133,11 @@ def run_scenario(
     (``coupling.direct.run_direct``). ``fmus``: model identifier -> FMU path to use
     instead of the build cache. FMU failures do not raise: the result is "incomplete" with the
     error, and what was computed is written. Scenario errors raise ``ScenarioError``.
+
+    ``out_dir`` is locked, checked and staged before any work (``results.folder``: a folder
+    in use by another run, a file, a foreign folder or an unwritable parent raise
+    ``ResultsFolderError``), and replaced as a whole when the run has been written, so it
+    always holds exactly one run.
     """
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
@@ -147,6 +153,21 @@ def run_scenario(
             overrides["master.output_interval"] = macro_step
     if overrides:
         scenario = scenario.with_values(overrides)
+    folder = ResultsFolder(out_dir).open() if out_dir is not None else None
+    try:
+        result = _run(scenario, direct, fmus, progress)
+        if folder is not None:
+            write_results(folder.staging, result, plots=plots, scenario=scenario)
+            result.out_dir = folder.commit()
+    finally:
+        if folder is not None:
+            folder.close()
+    return result
+
+
+def _run(
+    scenario: Scenario, direct: bool, fmus: Mapping[str, Path | str] | None, progress: bool
+) -> RunResult:
     m = scenario.master
     update, close_bar = _progress_callback(progress, m.end_time)
     try:
@@ -170,8 +191,6 @@ def run_scenario(
         close_bar()
     result.scenario_path = scenario.path
     result.summary = summary_of(scenario, result)
-    if out_dir is not None:
-        write_results(out_dir, result, plots=plots, scenario=scenario)
     return result
 
 

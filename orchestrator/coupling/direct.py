@@ -24,7 +24,13 @@ import numpy as np
 from groundsim.fmus import model_cards
 from groundsim.fmus.common.variables import Variable, check_parameters
 from groundsim.orchestrator.coupling import stop
-from groundsim.orchestrator.results.run_result import COMPLETE, INCOMPLETE, RunResult, TimeSeries
+from groundsim.orchestrator.results.run_result import (
+    COMPLETE,
+    INCOMPLETE,
+    INTERRUPTED,
+    RunResult,
+    TimeSeries,
+)
 
 _ZERO3 = (0.0, 0.0, 0.0)
 
@@ -118,11 +124,11 @@ def simulate(
     output_interval: float,
     controls: Callable[[float], tuple[float, float]],
     progress: Callable[[float], None] | None = None,
-) -> tuple[np.ndarray, dict[str, np.ndarray], str | None]:
-    """Integrate to ``end_time``; returns (time, columns, error or None).
+) -> tuple[np.ndarray, dict[str, np.ndarray], str, str | None]:
+    """Integrate to ``end_time``; returns (time, columns, status, error or None).
 
-    On a failure midway the rows computed so far are returned with the error message, so
-    nothing is lost. ``controls(t) -> (rudder_angle, thrust_ratio)`` is held over each output
+    On a failure midway (status "incomplete") or a stop request (status "interrupted") the
+    rows computed so far are returned with the error message, so nothing is lost. ``controls(t) -> (rudder_angle, thrust_ratio)`` is held over each output
     interval.
     """
     n_out = int(round(end_time / output_interval))
@@ -131,11 +137,11 @@ def simulate(
     names = list(first)
     data = np.full((n_out + 1, len(names)), np.nan)
     data[0] = [first[n] for n in names]
-    rows, error = 1, None
+    rows, status, error = 1, COMPLETE, None
     for k in range(n_out):
         t = k * output_interval
         if stop.REQUESTS:  # a signal asked to stop: keep the rows computed so far
-            error = f"interrupted at t = {t:g} s"
+            status, error = INTERRUPTED, f"interrupted by {stop.reason()} at t = {t:g} s"
             break
         rudder, thrust = controls(t)
         try:
@@ -145,14 +151,14 @@ def simulate(
             if not all(math.isfinite(x) for x in row):
                 raise FloatingPointError(f"non-finite output at t = {t + output_interval:g} s")
         except Exception as exc:  # keep what was computed, report the failure
-            error = f"direct mode failed at t = {t:g} s: {exc}"
+            status, error = INCOMPLETE, f"direct mode failed at t = {t:g} s: {exc}"
             break
         data[rows] = row
         rows += 1
         if progress is not None:
             progress((k + 1) * output_interval)
     time = np.arange(rows) * output_interval
-    return time, {n: data[:rows, i] for i, n in enumerate(names)}, error
+    return time, {n: data[:rows, i] for i, n in enumerate(names)}, status, error
 
 
 def _control_function(controls: Mapping[str, Any]) -> Callable[[float], tuple[float, float]]:
@@ -206,12 +212,12 @@ def run_direct(scenario: Any, progress: Callable[..., None] | None = None) -> An
     report = None
     if progress is not None:
         report = lambda t: progress(t, m.end_time)  # noqa: E731
-    time, columns, error = simulate(
+    time, columns, status, error = simulate(
         system, m.end_time, m.output_interval, _control_function(scenario.controls), report
     )
     return RunResult(
         timeseries=TimeSeries(time, columns),
-        status=COMPLETE if error is None else INCOMPLETE,
+        status=status,
         error=error,
         wall_time=_time.perf_counter() - wall,
         algorithm="direct",

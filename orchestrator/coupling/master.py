@@ -69,7 +69,13 @@ from groundsim.orchestrator.coupling.connections import (
     Port,
 )
 from groundsim.orchestrator.coupling.time_grid import steps_per_output, whole_steps
-from groundsim.orchestrator.results.run_result import COMPLETE, INCOMPLETE, RunResult, TimeSeries
+from groundsim.orchestrator.results.run_result import (
+    COMPLETE,
+    INCOMPLETE,
+    INTERRUPTED,
+    RunResult,
+    TimeSeries,
+)
 
 log = logging.getLogger("groundsim.master")
 
@@ -773,7 +779,7 @@ class Master:
         except FmuError as e:
             status, error = INCOMPLETE, str(e)
         except KeyboardInterrupt:
-            status, error = INCOMPLETE, f"interrupted by the user at t = {t0 + n * h:g} s"
+            status, error = INTERRUPTED, f"interrupted by {stop.reason()} at t = {t0 + n * h:g} s"
         except (CouplingError, ValueError) as e:
             # set-up errors before the first step are the caller's; after it, record them
             if rows == 0:

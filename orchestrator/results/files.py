@@ -37,11 +37,21 @@ def json_text(value: Any) -> str:
     return json.dumps(json_safe(value), indent=2, allow_nan=False) + "\n"
 
 
+def umask_mode(mode: int) -> int:
+    """``mode`` less the process's umask: the permissions ``open``/``mkdir`` would give. The
+    temporary names behind atomic writes are created private (``tempfile``, 0o600 / 0o700), so
+    the final files and folders get these instead, as if written in place."""
+    current = os.umask(0o022)
+    os.umask(current)
+    return mode & ~current
+
+
 def atomic_write_bytes(path: Path, data: bytes) -> None:
     """Write ``data`` to a temporary file beside ``path``, then rename it into place."""
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
+        os.fchmod(fd, umask_mode(0o666))
         with os.fdopen(fd, "wb") as f:
             f.write(data)
         os.replace(tmp, path)

@@ -19,6 +19,9 @@ from groundsim.version import __version__
 
 COMPLETE = "complete"
 INCOMPLETE = "incomplete"
+#: stopped on request (SIGINT, SIGTERM, KeyboardInterrupt) between two steps: the rows up to
+#: then are valid, the run simply did not reach its end time
+INTERRUPTED = "interrupted"
 
 
 @dataclass
@@ -100,7 +103,8 @@ class TimeSeries:
 
 @dataclass
 class RunResult:
-    """Everything a run produced. ``status`` is "complete" or "incomplete" (then ``error``)."""
+    """Everything a run produced. ``status`` is "complete", "incomplete" (a failure, then
+    ``error``) or "interrupted" (stopped on request, ``error`` says when and by what)."""
 
     timeseries: TimeSeries
     status: str = COMPLETE

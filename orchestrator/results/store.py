@@ -6,13 +6,14 @@ A results folder holds
   then one row per output time; Booleans as 0/1;
 - ``units.json``: column name -> unit;
 - ``summary.json``: the summary quantities of docs/scenarios.md, "Summary" (``results.summary``);
-- ``run.json``: status ("complete" | "incomplete"), error, scenario path, algorithm, macro step,
+- ``run.json``: status ("complete" | "incomplete" | "interrupted"), error, scenario path, algorithm, macro step,
   wall time, coupling statistics, FMU log messages, versions;
 - PNG plots (``results.plots``).
 
 Every file is written atomically (temporary name in the same folder, then ``os.replace``), so a
 reader never sees half a file, and a run that fails midway still leaves a consistent folder
-with what it computed and ``run.json`` saying "incomplete".
+with what it computed and ``run.json`` saying "incomplete". ``run_scenario`` writes the folder
+through ``results.folder.ResultsFolder``, which locks it, stages it and replaces it whole.
 """
 
 from __future__ import annotations

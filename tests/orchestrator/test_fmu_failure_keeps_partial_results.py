@@ -146,5 +146,5 @@ def test_ctrl_c_keeps_the_rows(master: Master) -> None:
             super().step(system, t, h)
 
     r = master.run(1.0, 0.01, parameters=PARAMS, algorithm=Interrupted())
-    assert r.status == "incomplete" and "interrupted by the user at t = 0.2 s" in r.error
+    assert r.status == "interrupted" and "interrupted by the user at t = 0.2 s" in r.error
     assert len(r.timeseries) == 21

@@ -1,9 +1,11 @@
 """A ``groundsim run`` ended by SIGTERM (a timeout, a batch scheduler, docker stop) or by
-Ctrl-C (SIGINT) exits with the shell's status for that signal and leaves none of its FMU
-extraction folders behind in TMPDIR; a run that ends normally leaves none either."""
+Ctrl-C (SIGINT) exits with the shell's status for that signal, keeps every row it computed in
+its results folder marked "interrupted", and leaves none of its FMU extraction folders behind
+in TMPDIR; a run that ends normally leaves none either."""
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import subprocess
@@ -61,8 +63,14 @@ def test_a_signalled_run_exits_with_its_status_and_leaves_nothing(
             break
         time.sleep(0.05)
     assert proc.poll() is None, "the run ended before it could be signalled"
-    time.sleep(0.5)
+    time.sleep(2.0)  # past initialisation (hull mesh, contact grid): some rows are computed
     proc.send_signal(sig)
     out, err = proc.communicate(timeout=120)
     assert proc.returncode == status, (proc.returncode, err.decode()[-2000:])
     assert _extraction_folders(tmp_path) == []
+    record = json.loads((tmp_path / "out" / "run.json").read_text())
+    assert record["status"] == "interrupted"
+    assert record["error"].startswith(f"interrupted by {sig.name} at t = ")
+    rows = (tmp_path / "out" / "timeseries.csv").read_text().splitlines()
+    assert record["output_rows"] > 1 and len(rows) == record["output_rows"] + 1  # + header
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".out.lock", "out", "tmp"]

@@ -28,6 +28,7 @@ import logging
 import math
 import os
 import shutil
+import stat
 import sys
 import tempfile
 import time as _time
@@ -150,11 +151,96 @@ _SUFFIX = fmpy_sharedLibraryExtension
 _KEEP_ALIVE: list[Any] = []
 #: where FMU files are extracted (None: the system's temporary folder)
 _EXTRACTION_ROOT: list[str | None] = [None]
+#: requested extraction folder -> the folder used (itself, or a fallback; see extraction_folder)
+_EXTRACTION_CHOICE: dict[str, str] = {}
 
 
 def set_extraction_root(folder: str | Path | None) -> None:
-    """Extract FMU files under ``folder`` from now on (a Dask worker uses its own folder)."""
+    """Extract FMU files under ``folder`` from now on (a Dask worker uses its own folder).
+
+    A folder whose path pythonfmu cannot read back from a resource URI is replaced by a
+    private fallback (``extraction_folder``)."""
     _EXTRACTION_ROOT[0] = None if folder is None else str(folder)
+
+
+def uri_safe_folder(folder: str | Path) -> bool:
+    """Whether pythonfmu 0.7 finds a file under ``folder`` from the file URI fmpy gives it.
+
+    fmpy passes ``fmuResourceLocation`` as ``pathlib.Path.as_uri()``, which percent-encodes
+    every byte outside ``[A-Za-z0-9._~/-]`` (RFC 3986: non-ASCII letters, ``%``, ``#``, ...).
+    pythonfmu's ``fmi2Instantiate`` only strips ``file://`` and decodes ``%20``; any other
+    escape leaves a path that does not exist, its runtime then finds no slave class and
+    crashes the process (SIGSEGV) before any Python code of the FMU runs.
+    """
+    uri = Path(os.path.abspath(folder)).as_uri()
+    return "%" not in uri.replace("%20", "")
+
+
+def _private_folder(path: Path) -> bool:
+    """Create ``path`` (mode 0o700) unless it exists; whether it is a real folder of ours
+    that only we can enter (a shared /tmp may hold a planted folder or link of that name)."""
+    try:
+        path.mkdir(mode=0o700, parents=True, exist_ok=True)
+        st = path.lstat()
+    except OSError:
+        return False
+    if not stat.S_ISDIR(st.st_mode):
+        return False
+    if hasattr(os, "getuid"):
+        if st.st_uid != os.getuid():
+            return False
+        if st.st_mode & 0o077:
+            try:
+                path.chmod(0o700)
+            except OSError:
+                return False
+    return os.access(path, os.W_OK | os.X_OK)
+
+
+def _fallback_folders() -> list[Path]:
+    # only [A-Za-z0-9._-/] in what is added, so a safe parent gives a safe folder
+    folders = []
+    if hasattr(os, "getuid"):
+        folders.append(Path("/tmp") / f"groundsim-fmus-{os.getuid()}")
+    from groundsim.orchestrator.fmu_build import default_cache_dir
+
+    folders.append(Path(os.path.abspath(default_cache_dir())) / "fmu-extraction")
+    return folders
+
+
+def extraction_folder() -> str:
+    """The folder FMU files are extracted under: the one ``set_extraction_root`` gave, else the
+    system's temporary folder (TMPDIR); if pythonfmu cannot read FMU resources there
+    (``uri_safe_folder``), a private groundsim folder: ``/tmp/groundsim-fmus-<uid>``, else
+    ``<cache>/fmu-extraction`` (created with mode 0o700; the per-file folders inside are
+    deleted by ``release_fmus``). Raises ``FmuLoadError`` when none can be used."""
+    requested = os.path.abspath(_EXTRACTION_ROOT[0] or tempfile.gettempdir())
+    chosen = _EXTRACTION_CHOICE.get(requested)
+    if chosen is not None and os.path.isdir(chosen):
+        return chosen
+    if uri_safe_folder(requested):
+        chosen = requested
+    else:
+        candidates = _fallback_folders()
+        usable = [f for f in candidates if uri_safe_folder(f) and _private_folder(f)]
+        if not usable:
+            raise FmuLoadError(
+                "cannot extract FMU files: pythonfmu 0.7 FMUs cannot be loaded from "
+                f"{requested!r} (its file URI has escapes other than %20: only "
+                "[A-Za-z0-9._~/-] and spaces are read back), and no fallback folder is usable "
+                f"({', '.join(str(f) for f in candidates)}: each must be a folder of this user "
+                "that only it can enter, on such a path). Set TMPDIR to a folder whose path has "
+                "only those characters."
+            )
+        chosen = str(usable[0])
+        log.info(
+            "extracting FMU files under %s: pythonfmu 0.7 cannot load FMUs from %r "
+            "(characters other than [A-Za-z0-9._~/-] and spaces in the path)",
+            chosen,
+            requested,
+        )
+    _EXTRACTION_CHOICE[requested] = chosen
+    return chosen
 
 
 def load_fmu_file(path: Path | str) -> FmuFile:
@@ -173,7 +259,7 @@ def load_fmu_file(path: Path | str) -> FmuFile:
         if md.coSimulation is None:
             raise FmuLoadError(f"{p} has no co-simulation interface")
         try:
-            folder = tempfile.mkdtemp(prefix="groundsim_fmu_", dir=_EXTRACTION_ROOT[0])
+            folder = tempfile.mkdtemp(prefix="groundsim_fmu_", dir=extraction_folder())
             unzip_dir = str(extract_archive(p, folder))
         except ArchiveError as error:
             raise FmuLoadError(str(error)) from None

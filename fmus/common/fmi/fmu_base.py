@@ -25,7 +25,16 @@ What the base class guarantees, so every FMU gets it the same way (docs/fmu_base
 - a complete FMU state: every variable value plus the model's own hidden state
   (``model.get_state()``), JSON-serialisable, restored exactly;
 - variable access through one flat list indexed by value reference, which keeps the per-call
-  cost of getReal/setReal at a list comprehension (the hot path of every master).
+  cost of getReal/setReal at a list comprehension (the hot path of every master);
+- the FMI 2.0 co-simulation state machine: a setter on a variable that is not settable in the
+  current state (a fixed parameter after initialisation, an output, ...) or a call the state
+  does not permit (fmi2DoStep before fmi2ExitInitializationMode or after fmi2Terminate,
+  fmi2EnterInitializationMode twice, ...) is refused: nothing is applied, an error naming the
+  call, the variable and the state is logged, and the instance enters the error state, in
+  which fmi2DoStep returns fmi2Discard until an FMU state is restored or the instance is
+  reset. pythonfmu 0.7 cannot return fmi2Error from Python (every exception becomes fmi2Fatal
+  and destroys the Python slave), so the refused call itself returns fmi2OK, or fmi2Discard
+  for fmi2DoStep (docs/fmu_base.md section 5).
 """
 
 from __future__ import annotations
@@ -53,6 +62,77 @@ _MD_NAMES: dict[str, tuple[list[str], str | None]] = {}
 GUID_NAMESPACE = uuid.uuid5(uuid.NAMESPACE_URL, "urn:groundsim:fmi2:model-interface")
 
 _PY_VARIABLE = {"Real": Real, "Integer": Integer, "Boolean": Boolean, "String": String}
+
+# States of the FMI 2.0 co-simulation state machine (FMI 2.0.4 section 4.2.4) the base tracks;
+# stepComplete stands for slaveInitialized (pythonfmu's fmi2DoStep is synchronous). The error
+# state is tracked apart (``GroundsimSlave._error``): it can be entered from any of these.
+INSTANTIATED = "instantiated"
+INITIALIZATION_MODE = "initializationMode"
+STEP_COMPLETE = "stepComplete"
+TERMINATED = "terminated"
+STATES = (INSTANTIATED, INITIALIZATION_MODE, STEP_COMPLETE, TERMINATED)
+
+_STATE_TEXT = {
+    INSTANTIATED: "instantiated (before fmi2EnterInitializationMode)",
+    INITIALIZATION_MODE: (
+        "initializationMode (between fmi2EnterInitializationMode and fmi2ExitInitializationMode)"
+    ),
+    STEP_COMPLETE: "stepComplete (initialised: after fmi2ExitInitializationMode)",
+    TERMINATED: "terminated (after fmi2Terminate)",
+}
+
+#: the states in which each life-cycle call is permitted (FMI 2.0 section 4.2.4); fmi2Terminate
+#: is permitted in the error state too, fmi2Reset and the FMU-state calls in every state
+PERMITTED_STATES: dict[str, tuple[str, ...]] = {
+    "fmi2SetupExperiment": (INSTANTIATED,),
+    "fmi2EnterInitializationMode": (INSTANTIATED,),
+    "fmi2ExitInitializationMode": (INITIALIZATION_MODE,),
+    "fmi2DoStep": (STEP_COMPLETE,),
+    "fmi2Terminate": (STEP_COMPLETE,),
+}
+
+_KIND = {
+    "parameter": "parameter",
+    "calculatedParameter": "calculated parameter",
+    "input": "input",
+    "output": "output",
+    "local": "local variable",
+    "independent": "independent variable",
+}
+
+
+def initial_of(var: Variable) -> str | None:
+    """The ``initial`` attribute ``to_xml`` writes for ``var`` (None: not written, as for
+    inputs, where FMI 2.0 does not allow it)."""
+    if var.causality == "parameter":
+        return "exact"
+    if var.causality == "input":
+        return None
+    return "calculated"
+
+
+def settable_states(causality: str, variability: str, initial: str | None) -> tuple[str, ...]:
+    """The states in which fmi2Set{Real,Integer,Boolean,String} may set a variable (FMI 2.0
+    section 4.2.4, footnotes of the fmi2SetXXX row): instantiated for ``initial`` exact or
+    approx (and inputs, whose start a master sets before initialisation), initializationMode
+    for ``initial`` exact and inputs, stepComplete for inputs and tunable parameters only;
+    never a constant, nor in terminated or the error state."""
+    if variability == "constant":
+        return ()
+    states = []
+    if initial in ("exact", "approx") or causality == "input":
+        states.append(INSTANTIATED)
+    if initial == "exact" or causality == "input":
+        states.append(INITIALIZATION_MODE)
+    if causality == "input" or (causality == "parameter" and variability == "tunable"):
+        states.append(STEP_COMPLETE)
+    return tuple(states)
+
+
+def _states_text(states: list[str] | tuple[str, ...]) -> str:
+    if len(states) == 1:
+        return f"state {states[0]}"
+    return "states " + ", ".join(states[:-1]) + " and " + states[-1]
 
 
 def format_real(x: float) -> str:
@@ -172,7 +252,26 @@ class GroundsimSlave(Fmi2Slave):
         self.parameters: dict[str, Any] = {}
         self._parameter_key: tuple[Any, ...] | None = None
         self._failure: str | None = None
-        self._initializing = False
+        # what each state lets fmi2SetXXX set: state -> type -> value references
+        self._settable_in = {
+            state: {
+                t: frozenset(
+                    i
+                    for i, v in enumerate(variables)
+                    if v.type == t
+                    and state in settable_states(v.causality, v.variability, initial_of(v))
+                )
+                for t in _PY_VARIABLE
+            }
+            for state in STATES
+        }
+        self._nothing_settable = {t: frozenset() for t in _PY_VARIABLE}
+        #: the FMI 2.0 state; pythonfmu's fmi2Reset builds a new slave, so reset is instantiated
+        self._state = INSTANTIATED
+        self._initializing = False  # state == initializationMode, kept for the getters' speed
+        self._settable = self._settable_in[INSTANTIATED]
+        #: why the instance is in the error state (None: it is not)
+        self._error: str | None = None
         self._check_model_description()
         for i, v in enumerate(variables):
             self.register_variable(
@@ -238,9 +337,88 @@ class GroundsimSlave(Fmi2Slave):
     def advance(self, time: float, step_size: float) -> None:
         raise NotImplementedError
 
+    # --- FMI 2.0 state machine -------------------------------------------------------------
+    def _enter(self, state: str) -> None:
+        self._state = state
+        self._initializing = state == INITIALIZATION_MODE
+        self._settable = self._nothing_settable if self._error else self._settable_in[state]
+
+    def _refuse(self, call: str, subject: str, reason: str, effect: str) -> None:
+        """Log that ``call`` (on ``subject``) was refused and why, and enter the error state
+        (its first cause is kept).
+
+        pythonfmu 0.7 turns any exception into fmi2Fatal and releases the Python slave, so a
+        refusal cannot return fmi2Error; instead nothing is applied and the error state makes
+        every fmi2DoStep return fmi2Discard until a master restores an FMU state or resets the
+        instance (what FMI 2.0 lets a master do after fmi2Error)."""
+        if self._error is not None:
+            text = (
+                f"{call}{subject} refused: the instance is in the error state since {self._error}"
+            )
+            self.log(f"{self.MODEL_NAME}: {text}; {effect}", Fmi2Status.error)
+            return
+        self._error = f"{call} was refused in state {self._state}"
+        self._settable = self._nothing_settable
+        self.log(
+            f"{self.MODEL_NAME}: {call}{subject} refused in state {_STATE_TEXT[self._state]}: "
+            f"{reason}; {effect}; the instance is now in the error state: fmi2DoStep returns "
+            "fmi2Discard until an FMU state is restored (fmi2SetFMUstate) or the instance is "
+            "reset (fmi2Reset)",
+            Fmi2Status.error,
+        )
+
+    def _permitted(self, call: str, at: str = "") -> bool:
+        """Whether ``call`` is permitted now; if not, log why and enter the error state."""
+        allowed = PERMITTED_STATES[call]
+        if self._error is not None and call == "fmi2Terminate":
+            return True
+        if self._error is None and self._state in allowed:
+            return True
+        self._refuse(
+            call,
+            at,
+            f"it is permitted only in {_states_text([_STATE_TEXT[a] for a in allowed])}",
+            "the step is not taken" if call == "fmi2DoStep" else "the call is ignored",
+        )
+        return False
+
+    def _refuse_set(self, call: str, expected: str, vrs: list[int], values: list[Any]) -> bool:
+        """Refuse a setter call of which some variable is not settable in this state."""
+        self._check_type(vrs, expected)  # a wrong type stays the TypeError it always was
+        settable = self._settable_in[self._state]
+        given, reasons = [], []
+        for vr, x in zip(vrs, values):
+            if self._error is None and vr in settable:
+                continue
+            v = self.VARIABLES[vr]
+            states = settable_states(v.causality, v.variability, initial_of(v))
+            where = (
+                f"settable only in {_states_text(states)}"
+                if states
+                else "never settable: the FMU calculates it"
+            )
+            given.append(f"'{v.name}' = {x!r}")
+            reasons.append(
+                f"'{v.name}' is a {v.variability} {_KIND.get(v.causality, v.causality)}, {where}"
+            )
+        more = f" and {len(given) - 5} more" if len(given) > 5 else ""
+        self._refuse(
+            call,
+            f" of {', '.join(given[:5])}{more}",
+            "; ".join(reasons[:5]) + more,
+            f"none of the {len(vrs)} value(s) of this call is applied",
+        )
+        return False
+
     # --- FMI life cycle --------------------------------------------------------------------
+    def setup_experiment(
+        self, start_time: float, stop_time: float | None, tolerance: float | None
+    ) -> None:
+        self._permitted("fmi2SetupExperiment")
+
     def enter_initialization_mode(self) -> None:
-        self._initializing = True
+        if self._permitted("fmi2EnterInitializationMode"):
+            self._enter(INITIALIZATION_MODE)
 
     def _initial_outputs(self) -> None:
         """Outputs during initialisation mode, from the parameters and inputs set so far.
@@ -260,7 +438,8 @@ class GroundsimSlave(Fmi2Slave):
             pass
 
     def exit_initialization_mode(self) -> None:
-        self._initializing = False
+        if not self._permitted("fmi2ExitInitializationMode"):
+            return
         try:
             key = tuple(self.values[i] for i in self._parameter_refs)
             if self.model is None or key != self._parameter_key:
@@ -276,6 +455,11 @@ class GroundsimSlave(Fmi2Slave):
         except Exception as error:  # an impossible start (e.g. the rock inside the hull)
             self.log(f"{self.MODEL_NAME}: initialisation failed: {error}", Fmi2Status.error)
             raise
+        self._enter(STEP_COMPLETE)
+
+    def terminate(self) -> None:
+        if self._permitted("fmi2Terminate"):
+            self._enter(TERMINATED)
 
     def _build_model(self) -> None:
         values = self.values
@@ -287,9 +471,8 @@ class GroundsimSlave(Fmi2Slave):
 
     def do_step(self, current_time: float, step_size: float) -> bool:
         values = self.values
-        if self.model is None:
-            self.log(f"{self.MODEL_NAME}: do_step before initialisation", Fmi2Status.error)
-            return False
+        if self._state != STEP_COMPLETE or self._error is not None:
+            return self._permitted("fmi2DoStep", f" at t = {current_time:g} s")
         if not (step_size > 0.0 and math.isfinite(step_size)):
             self.log(
                 f"{self.MODEL_NAME}: communication step size {step_size!r} s is invalid: "
@@ -341,6 +524,9 @@ class GroundsimSlave(Fmi2Slave):
             if types[vr] != expected:
                 raise TypeError(f"variable with valueReference={vr} is not of type {expected}")
 
+    # Getters are not checked against the state: refusing one would need an exception, which
+    # pythonfmu turns into fmi2Fatal, and reading changes nothing. A setter returns whether its
+    # values were applied (pythonfmu ignores the return value; StructureSlave uses it).
     def get_real(self, vrs: list[int]) -> list[float]:
         self._check_type(vrs, "Real")
         if self._initializing:
@@ -348,11 +534,14 @@ class GroundsimSlave(Fmi2Slave):
         values = self.values
         return [values[vr] for vr in vrs]
 
-    def set_real(self, vrs: list[int], values: list[float]) -> None:
-        self._check_type(vrs, "Real")
+    def set_real(self, vrs: list[int], values: list[float]) -> bool:
+        # one set operation checks type, value reference and state at once (the hot path)
+        if not self._settable["Real"].issuperset(vrs):
+            return self._refuse_set("fmi2SetReal", "Real", vrs, values)
         store = self.values
         for vr, x in zip(vrs, values):
             store[vr] = x
+        return True
 
     def get_boolean(self, vrs: list[int]) -> list[bool]:
         self._check_type(vrs, "Boolean")
@@ -361,28 +550,34 @@ class GroundsimSlave(Fmi2Slave):
         values = self.values
         return [bool(values[vr]) for vr in vrs]
 
-    def set_boolean(self, vrs: list[int], values: list[bool]) -> None:
-        self._check_type(vrs, "Boolean")
+    def set_boolean(self, vrs: list[int], values: list[bool]) -> bool:
+        if not self._settable["Boolean"].issuperset(vrs):
+            return self._refuse_set("fmi2SetBoolean", "Boolean", vrs, values)
         for vr, x in zip(vrs, values):
             self.values[vr] = bool(x)
+        return True
 
     def get_integer(self, vrs: list[int]) -> list[int]:
         self._check_type(vrs, "Integer")
         return [int(self.values[vr]) for vr in vrs]
 
-    def set_integer(self, vrs: list[int], values: list[int]) -> None:
-        self._check_type(vrs, "Integer")
+    def set_integer(self, vrs: list[int], values: list[int]) -> bool:
+        if not self._settable["Integer"].issuperset(vrs):
+            return self._refuse_set("fmi2SetInteger", "Integer", vrs, values)
         for vr, x in zip(vrs, values):
             self.values[vr] = int(x)
+        return True
 
     def get_string(self, vrs: list[int]) -> list[str]:
         self._check_type(vrs, "String")
         return [str(self.values[vr]) for vr in vrs]
 
-    def set_string(self, vrs: list[int], values: list[str]) -> None:
-        self._check_type(vrs, "String")
+    def set_string(self, vrs: list[int], values: list[str]) -> bool:
+        if not self._settable["String"].issuperset(vrs):
+            return self._refuse_set("fmi2SetString", "String", vrs, values)
         for vr, x in zip(vrs, values):
             self.values[vr] = str(x)
+        return True
 
     # --- named access for adapters ---------------------------------------------------------
     def refs(self, *names: str) -> tuple[int, ...]:
@@ -394,11 +589,23 @@ class GroundsimSlave(Fmi2Slave):
         return {
             "values": list(self.values),
             "model": None if self.model is None else self.model.get_state(),
+            "state": self._state,
         }
 
     def _set_fmu_state(self, state: dict[str, Any]) -> None:
+        # Restoring writes every value, fixed parameters included (legal in every state: it
+        # is the FMU's own state coming back); refused values were never stored, so no state
+        # holds one. The FMI state comes back too, and the error state is left. A state saved
+        # before the state machine was tracked has none: it is initialised when it has a model.
+        fmi_state = state.get("state") or (
+            INSTANTIATED if state["model"] is None else STEP_COMPLETE
+        )
+        if fmi_state not in STATES:
+            raise ValueError(f"FMU state has an unknown FMI state {fmi_state!r}; known: {STATES}")
         self.values[:] = state["values"]
         self._failure = None
+        self._error = None
+        self._enter(STATES[STATES.index(fmi_state)])
         if state["model"] is None:
             self.model = None
             return

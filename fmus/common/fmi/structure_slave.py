@@ -36,16 +36,19 @@ class StructureSlave(GroundsimSlave):
         for ref, value in zip(self._out, self.model.outputs().values()):
             values[ref] = value
 
-    def set_real(self, vrs: list[int], values: list[float]) -> None:
-        # direct feedthrough: the force follows new inputs at once (committed state unchanged)
-        super().set_real(vrs, values)
+    def set_real(self, vrs: list[int], values: list[float]) -> bool:
+        # direct feedthrough: the force follows new inputs at once (committed state unchanged);
+        # a refused call (GroundsimSlave's state machine) changed no input, so nothing follows
+        if not super().set_real(vrs, values):
+            return False
         if self.model is not None and self._failure is None:
             v = self.values
             if not math.isfinite(sum([v[k] for k in self._in])):
-                return  # non-finite inputs: do_step rejects them with a message
+                return True  # non-finite inputs: do_step rejects them with a message
             force = self.model.force(*self._inputs())
             for ref, f in zip(self._out[:3], force):
                 v[ref] = float(f)
+        return True
 
     def advance(self, time: float, step_size: float) -> None:
         self.model.update(*self._inputs(), step_size)

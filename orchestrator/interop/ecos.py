@@ -58,6 +58,7 @@ from typing import Any
 from xml.etree import ElementTree as ET
 
 import numpy as np
+from groundsim.orchestrator.coupling.master import extraction_folder, uri_safe_folder
 from groundsim.orchestrator.fmu_build import builder_isolation, default_cache_dir
 from groundsim.orchestrator.interop.host_env import host_env
 from groundsim.orchestrator.interop.system import format_value, xml_text
@@ -515,7 +516,18 @@ def run_ecos(
             f"{n} steps: ecos 0.7.2 needs at least {MIN_STEPS} (its progress report divides "
             "by steps // 10 and the process dies with SIGFPE)"
         )
-    work = Path(work_dir) if work_dir is not None else Path(tempfile.mkdtemp(prefix="ecos_run_"))
+    # ecos extracts the FMUs under work/tmp: on a path pythonfmu 0.7 can read back
+    # (``uri_safe_folder``; the default folder follows the master's choice of one)
+    if work_dir is None:
+        work = Path(tempfile.mkdtemp(prefix="ecos_run_", dir=extraction_folder()))
+    else:
+        work = Path(work_dir)
+        if not uri_safe_folder(work):
+            raise InteropError(
+                f"work_dir {str(work)!r}: ecos extracts the FMUs below it, and pythonfmu 0.7 "
+                "FMUs cannot be loaded from a path with characters other than "
+                "[A-Za-z0-9._~/-] and spaces; give another work_dir"
+            )
     work.mkdir(parents=True, exist_ok=True)
     record = (work / "recorded.json").resolve() if exact else None
     if record is not None:

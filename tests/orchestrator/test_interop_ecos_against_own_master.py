@@ -41,6 +41,7 @@ from __future__ import annotations
 
 import shlex
 import sys
+import tempfile
 from contextlib import redirect_stdout
 from io import StringIO
 from pathlib import Path
@@ -52,7 +53,7 @@ from groundsim.orchestrator.interop.host_env import host_env
 from groundsim.orchestrator.interop.ssp import export_ssp
 from groundsim.orchestrator.results.summary import summarize_timeseries
 from groundsim.orchestrator.run import run_scenario
-from groundsim.orchestrator.ssd import read_ssd
+from groundsim.orchestrator.ssd import InteropError, read_ssd
 from support.interop_reference import MACRO_STEP, MODELS, jacobi_reference_scenario
 
 pytestmark = pytest.mark.skipif(ecos_available() is not None, reason=str(ecos_available()))
@@ -274,3 +275,20 @@ def test_ecos_summary_equals_our_jacobi_masters(ecos_run, ours, scenario):
     for key in SUMMARY_KEYS:
         assert relative_error(np.array([a[key]]), np.array([b[key]])) <= 1e-9, (key, a, b)
     assert a["inner_bottom_breached"] == b["inner_bottom_breached"]
+
+
+def test_a_work_dir_pythonfmu_cannot_load_from_is_refused_before_ecos_runs(ship_fmu, tmp_path):
+    unsafe = tmp_path / "é%#x"
+    with pytest.raises(InteropError, match=r"work_dir .*characters other than"):
+        run_ecos(ship_fmu, end_time=SHIP_END, step_size=H, work_dir=unsafe)
+    assert not unsafe.exists()
+
+
+def test_the_default_work_folder_avoids_an_unsafe_tmpdir(ship_fmu, tmp_path, monkeypatch):
+    unsafe = tmp_path / "é%#x"
+    unsafe.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(unsafe))  # TMPDIR=.../é%#x
+    run = run_ecos(ship_fmu, end_time=SHIP_END, step_size=H)
+    assert run.complete, run.log
+    assert len(run.csv) == round(SHIP_END / H) + 1
+    assert list(unsafe.iterdir()) == []

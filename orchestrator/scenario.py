@@ -23,6 +23,8 @@ from __future__ import annotations
 
 import copy
 import math
+import os
+import re
 import sys
 import zipfile
 from collections.abc import Mapping
@@ -90,6 +92,20 @@ TOP_KEYS = (
     "fmu",
     "connections",
 )
+
+
+#: most macro steps of one run: at the measured 0.2 ms per macro step of the reference system
+#: (docs/scenarios.md, Performance) 1e9 steps take about 55 hours; more is a slip (an end time
+#: in milliseconds, a step in seconds meant as milliseconds), not a plan
+MAX_MACRO_STEPS = 10**9
+#: default of GROUNDSIM_MAX_OUTPUT_BYTES: the recorded time series is held in memory (8 bytes a
+#: value) until it is written; 4 GiB is a quarter of a 16 GiB workstation, leaving room for
+#: the FMUs, the CSV writer and a sweep's other workers
+DEFAULT_MAX_OUTPUT_BYTES = 4 * 2**30
+#: default of GROUNDSIM_MAX_MESH_BYTES: the peak memory of one Seabed's hull mesh and contact
+#: grid (or soil tables), estimated by ``fmus.seabed.parameters.estimated_mesh_bytes``; the same
+#: quarter of a 16 GiB workstation (the default mesh_resolution 2 m needs about 7 MiB)
+DEFAULT_MAX_MESH_BYTES = 4 * 2**30
 
 
 class ScenarioError(ValueError):
@@ -194,21 +210,62 @@ class Scenario:
 
 # --- loading -------------------------------------------------------------------------------------
 def load_scenario(path: Path | str) -> Scenario:
-    """Read and validate a TOML scenario file, or an SSP 1.0 archive (``.ssp``)."""
+    """Read and validate a TOML scenario file (UTF-8), an SSP 1.0 archive (``.ssp``) or a
+    bare ``.ssd`` beside the files it names."""
     p = Path(path)
     if not p.is_file():
         raise ScenarioError(f"{p}: scenario file not found")
-    if is_ssp(p):
+    if is_ssp(p) or p.suffix.lower() == ".ssd":
         try:
             data = ssp_scenario_data(p)
         except (InteropError, ArchiveError, zipfile.BadZipFile, OSError) as error:
-            raise ScenarioError(f"{p}: cannot read the SSP archive: {error}") from None
+            text = str(error)
+            if text.startswith(str(p.resolve().parent)):  # located already: no second name
+                raise ScenarioError(text) from None
+            raise ScenarioError(f"{p}: cannot read the SSP system: {text}") from None
         return parse_scenario(data, p)
     try:
-        data = tomllib.loads(p.read_text(encoding="utf-8"))
+        raw = p.read_bytes()
+    except OSError as error:
+        raise ScenarioError(f"{p}: cannot read the scenario file: {error.strerror}") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as error:
+        raise ScenarioError(_not_utf8(p, raw, error)) from None
+    try:
+        data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
         raise ScenarioError(f"{p}: not valid TOML: {error}") from None
     return parse_scenario(data, p.resolve())
+
+
+def _not_utf8(path: Path, raw: bytes, error: UnicodeDecodeError) -> str:
+    """The message for a file that is not UTF-8: where the first bad byte is (offset, line,
+    column) and, when the line is ``key = ...``, the key whose value holds it."""
+    offset = error.start
+    line_start = raw.rfind(b"\n", 0, offset) + 1
+    line_no = raw.count(b"\n", 0, offset) + 1
+    before = raw[line_start:offset].decode("utf-8", "replace")  # the line up to the bad byte
+    column = len(before) + 1
+    where = ""
+    if "#" in before and before.count('"') % 2 == 0 and before.count("'") % 2 == 0:
+        where = " in a comment"
+    else:
+        table = ""
+        for header in reversed(raw[:line_start].decode("utf-8", "replace").splitlines()):
+            match = re.match(r"\s*\[+\s*([^\]]+?)\s*\]+", header)
+            if match:
+                table = match.group(1).strip() + "."
+                break
+        key = re.match(r"\s*([A-Za-z0-9_.\-]+)\s*=", before)
+        if key:
+            where = f" in the value of {table}{key.group(1)}"
+    utf16 = " (it looks like UTF-16)" if raw[:2] in (b"\xff\xfe", b"\xfe\xff") else ""
+    return (
+        f"{path}: line {line_no}, column {column} (byte offset {offset}){where}: byte "
+        f"0x{raw[offset]:02x} is not UTF-8{utf16}; allowed: UTF-8 text (TOML files are UTF-8: "
+        "save the file as UTF-8)"
+    )
 
 
 def ssp_scenario_data(path: Path | str) -> dict[str, Any]:
@@ -327,12 +384,14 @@ def _parse_master(ctx: _Context, table: dict[str, Any]) -> MasterSettings:
     h = _number(ctx, "master.macro_step", m["macro_step"])
     if not 0.0 < h <= end_time:
         raise ctx.error("master.macro_step", m["macro_step"], f"(0, end_time = {end_time:g}] s")
+    if not math.isfinite(end_time / h):  # more steps than a float can count
+        raise ctx.error("master.end_time", m["end_time"], _steps_allowed(h))
     if whole_steps(end_time, h) is None:
         raise ctx.error(
             "master.end_time", m["end_time"], f"a whole multiple of macro_step = {h:g} s"
         )
     interval = _number(ctx, "master.output_interval", m.get("output_interval", h), positive=True)
-    if steps_per_output(interval, h) is None:
+    if not math.isfinite(interval / h) or steps_per_output(interval, h) is None:
         raise ctx.error(
             "master.output_interval",
             m.get("output_interval"),
@@ -358,6 +417,166 @@ def _parse_master(ctx: _Context, table: dict[str, Any]) -> MasterSettings:
     if start is not None and not isinstance(start, str):
         raise ctx.error("master.start", start, "an instance name")
     return MasterSettings(algorithm, h, end_time, interval, rtol, atol, iters, order, start)
+
+
+def _steps_allowed(h: float) -> str:
+    return (
+        f"at most {MAX_MACRO_STEPS:.0e} macro steps per run (end_time <= "
+        f"{MAX_MACRO_STEPS * h:.6g} s at macro_step = {h:g} s)"
+    )
+
+
+# --- resource limits ------------------------------------------------------------------------------
+def resource_limit(name: str, default: int) -> int:
+    """A byte limit from the environment variable ``name`` (docs/reliability.md section 2), or
+    ``default`` when it is unset; a value that is not a positive number is itself an error."""
+    text = os.environ.get(name)
+    if text is None or not text.strip():
+        return default
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and value > 0):
+        raise ScenarioError(f"environment {name} = {text!r} is invalid: a positive number of bytes")
+    return int(value)
+
+
+def _bytes_text(n: float) -> str:
+    """``n`` bytes in binary units: ``512 MiB``, ``6.9 GiB``, ``1.5e+04 TiB``."""
+    try:
+        x = float(n)
+    except OverflowError:
+        return "more than 1e308 bytes"
+    for unit, size in (("TiB", 2**40), ("GiB", 2**30), ("MiB", 2**20), ("KiB", 2**10)):
+        if x >= size:
+            return f"{x / size:.3g} {unit}"
+    return f"{x:.0f} bytes"
+
+
+def _count_text(n: float) -> str:
+    """A count for messages: ``9464``, ``13.7 million``, ``5e+301``."""
+    if n >= 1e12:
+        return f"{float(n):.3g}"
+    return f"{n / 1e6:.3g} million" if n >= 1e6 else f"{n:.0f}"
+
+
+def recorded_columns(specs: list[FmuSpec]) -> int:
+    """Columns of the recorded time series: time, every non-String output of every instance
+    and every table-driven input (what the master and the direct mode record)."""
+    outputs = sum(
+        1
+        for s in specs
+        for v in s.variables.values()
+        if v.causality == "output" and v.type != "String"
+    )
+    return 1 + outputs + sum(len(s.tables) for s in specs)
+
+
+def estimated_output_bytes(master: MasterSettings, specs: list[FmuSpec]) -> tuple[int, int, int]:
+    """(rows, columns, bytes) of the time series a run records: rows = end_time /
+    output_interval + 1, 8 bytes a value (an upper bound: Booleans are recorded in 4)."""
+    steps = whole_steps(master.end_time, master.macro_step) or 0
+    every = steps_per_output(master.output_interval, master.macro_step) or 1
+    rows = steps // every + 1
+    columns = recorded_columns(specs)
+    return rows, columns, rows * columns * 8
+
+
+def _check_resources(ctx: _Context, master: MasterSettings, specs: list[FmuSpec]) -> None:
+    """Refuse, before anything is built, a run whose output buffer, step count or hull mesh
+    would exceed the limits of docs/reliability.md section 2 ("Resource limits")."""
+    rows, columns, need = estimated_output_bytes(master, specs)
+    limit = resource_limit("GROUNDSIM_MAX_OUTPUT_BYTES", DEFAULT_MAX_OUTPUT_BYTES)
+    if need > limit:
+        longest = max(limit // (columns * 8) - 1, 0) * master.output_interval
+        raise ctx.error(
+            "master.end_time",
+            master.end_time,
+            f"recording {columns} columns every output_interval = {master.output_interval:g} s "
+            f"is {_count_text(rows)} rows, about {_bytes_text(need)} of memory, above the limit of "
+            f"{_bytes_text(limit)} (GROUNDSIM_MAX_OUTPUT_BYTES); allowed: end_time <= "
+            f"{longest:.4g} s at this output_interval, or a larger output_interval",
+        )
+    steps = whole_steps(master.end_time, master.macro_step) or 0
+    if steps > MAX_MACRO_STEPS:
+        raise ctx.error(
+            "master.end_time",
+            master.end_time,
+            f"{steps:.3g} macro steps; allowed {_steps_allowed(master.macro_step)}",
+        )
+    for spec in specs:
+        if spec.model == "Seabed" and set(_MESH_KEYS) <= set(spec.complete):
+            _check_mesh(ctx, spec)
+
+
+def _check_mesh(ctx: _Context, spec: FmuSpec) -> None:
+    """The Seabed's hull mesh and contact structures fit GROUNDSIM_MAX_MESH_BYTES; the message
+    blames the key that sets their size and says which values of it fit."""
+    from groundsim.fmus.seabed.parameters import estimated_mesh_bytes
+
+    p = spec.complete
+    estimate = estimated_mesh_bytes(p)
+    limit = resource_limit("GROUNDSIM_MAX_MESH_BYTES", DEFAULT_MAX_MESH_BYTES)
+    if estimate.total_bytes <= limit:
+        return
+    soft = p.get("seabed_type") == "soft"
+    block = float(p.get("contact_block_size", math.nan))
+    coarse_grid = {**p, "contact_block_size": _LARGEST_LENGTH}
+    if (
+        not soft
+        and math.isfinite(block)
+        and estimate.contact_bytes > estimate.mesh_bytes
+        and estimated_mesh_bytes(coarse_grid).total_bytes <= limit  # a coarser grid would do
+    ):
+        key = "contact_block_size"
+        what = f"its contact grid of about {_count_text(estimate.blocks)} blocks"
+        smallest = _smallest_fitting(p, key, limit)  # not None: the coarse grid fits
+        allowed = f"{key} >= {smallest:.2g} m (or NaN: 3 panel edges)"
+    else:
+        key = "hull_mesh_file" if p.get("hull_mesh_file") else "mesh_resolution"
+        what = f"the hull mesh of about {_count_text(estimate.panels)} panels and its " + (
+            "soil tables" if soft else "contact grid"
+        )
+        smallest = None if key == "hull_mesh_file" else _smallest_fitting(p, key, limit)
+        if key == "hull_mesh_file":
+            per_panel = estimate.total_bytes / estimate.panels
+            allowed = f"a mesh of at most about {_count_text(limit / per_panel)} panels"
+        elif smallest is not None:
+            allowed = f"{key} >= {smallest:.2g} m for this hull"
+        elif math.isfinite(block):
+            allowed = "a coarser mesh_resolution with a larger contact_block_size (or NaN)"
+        else:
+            allowed = "a larger GROUNDSIM_MAX_MESH_BYTES (no mesh_resolution fits this limit)"
+    raise ctx.error(
+        f"{spec.section}.{key}",
+        p[key],
+        f"{what} would need about {_bytes_text(estimate.total_bytes)} of memory, above the "
+        f"limit of {_bytes_text(limit)} (GROUNDSIM_MAX_MESH_BYTES); allowed: {allowed}",
+    )
+
+
+#: upper end of the search for a mesh resolution or block edge that fits [m] (beyond any hull)
+_LARGEST_LENGTH = 1e4
+
+
+def _smallest_fitting(parameters: dict[str, Any], key: str, limit: float) -> float | None:
+    """The smallest value of ``key`` (a length: a finer mesh or grid needs more memory) whose
+    estimate fits ``limit``, by bisection on the estimate, rounded up to 2 significant digits;
+    None when not even ``_LARGEST_LENGTH`` fits."""
+    from groundsim.fmus.seabed.parameters import estimated_mesh_bytes
+
+    def fits(x: float) -> bool:
+        return estimated_mesh_bytes({**parameters, key: x}).total_bytes <= limit
+
+    lo, hi = float(parameters[key]), _LARGEST_LENGTH
+    if not fits(hi):
+        return None
+    for _ in range(60):  # geometric bisection: 60 halvings of the log span reach 1e-10 relative
+        mid = math.sqrt(lo * hi)
+        lo, hi = (lo, mid) if fits(mid) else (mid, hi)
+    step = 10.0 ** (math.floor(math.log10(hi)) - 1)
+    return math.ceil(hi / step) * step
 
 
 # --- parameter specs ------------------------------------------------------------------------------
@@ -428,7 +647,7 @@ def _coerce(ctx: _Context, key: str, var: Variable, value: Any) -> Any:
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             if isinstance(value, str) and value.strip().lower() in ("nan", "auto") and var.auto:
                 return math.nan
-            raise ctx.error(key, value, f"a number, allowed {var.allowed_text()}")
+            raise ctx.error(key, value, f"a number, allowed {var.allowed_phrase()}")
         return float(value)
     if var.type == "Integer":
         if isinstance(value, bool) or not isinstance(value, int):
@@ -451,20 +670,31 @@ def _check_value(ctx: _Context, key: str, var: Variable, value: Any) -> None:
     try:
         var.check(value)
     except ParameterError as error:
-        allowed = error.allowed
-        hint = _scale_hint(var, value)
-        raise ScenarioError(
-            f"{ctx.where}: {key} = {value!r} is invalid: allowed {allowed}{hint}"
-        ) from None
+        if error.reason:  # NaN or inf: say so before the range
+            why = f"{error.reason}; allowed {var.allowed_phrase()}"
+        elif var.type in ("Real", "Integer") and not var.choices:
+            why = f"out of range; allowed {var.allowed_phrase()}{_scale_hint(var, value)}"
+        else:
+            why = f"allowed {error.allowed}"
+        raise ScenarioError(f"{ctx.where}: {key} = {value!r} is invalid: {why}") from None
     except (TypeError, ValueError):
-        raise ctx.error(key, value, var.allowed_text()) from None
+        raise ctx.error(key, value, var.allowed_phrase()) from None
+
+
+#: a length above its upper bound by more than this factor is named a likely unit slip
+#: ("looks like mm"): a slip multiplies by 100 or 1000, while a value just above the bound
+#: (a 200 m breadth against 150 m) is a plausible number out of range, not millimetres
+SCALE_SLIP_MIN_EXCESS = 10.0
 
 
 def _scale_hint(var: Variable, value: Any) -> str:
-    """' (looks like mm: ...)' when value/1000 would be in range for a length in metres."""
+    """' (looks like mm: ...)' when a length in metres is far above its upper bound and
+    value/1000 (or /100) would be in range."""
     if var.type != "Real" or var.unit != "m" or not isinstance(value, (int, float)):
         return ""
     x = float(value)
+    if var.maximum is None or not x > SCALE_SLIP_MIN_EXCESS * var.maximum:
+        return ""
     for factor, unit in ((1000.0, "mm"), (100.0, "cm")):
         y = x / factor
         try:
@@ -714,6 +944,8 @@ def _sanity(ctx: _Context, specs: list[FmuSpec]) -> None:
                     "a speed >= 0 m/s (a negative surge speed sails the ship astern, away from "
                     "the grounding; give the speed ahead)",
                 )
+            if set(_MASS_KEYS) <= set(p):
+                _check_mass(ctx, spec)
             if {"length_pp", "breadth", "draught"} <= set(p):
                 if not p["breadth"] < p["length_pp"]:
                     raise ctx.error(
@@ -735,6 +967,52 @@ def _sanity(ctx: _Context, specs: list[FmuSpec]) -> None:
                     d,
                     "> 0 m: the rock tip must be below the still-water surface (depth positive down)",
                 )
+
+
+#: what the ship's mass is checked against (a foreign ShipDynamics may lack some: no check)
+_MASS_KEYS = ("mass", "water_density", "block_coefficient", "length_pp", "breadth", "draught")
+#: what the Seabed's mesh estimate reads (of our model, or our FMU carried in an SSP archive)
+_MESH_KEYS = (
+    "length_pp",
+    "breadth",
+    "depth",
+    "block_coefficient",
+    "mesh_resolution",
+    "hull_mesh_file",
+    "contact_block_size",
+    "seabed_type",
+    "bow_shape",
+    "bulb_length",
+)
+
+
+def _check_mass(ctx: _Context, spec: FmuSpec) -> None:
+    """The ship's mass against the displacement of its particulars, before the model derives
+    added masses and inertias from it (a mass of 1 kg would otherwise surface as an indefinite
+    sway-yaw mass matrix, blaming a derived coefficient)."""
+    from groundsim.fmus.ship_dynamics.parameters import (
+        MASS_DISPLACEMENT_RATIO,
+        displacement_mass,
+        plausible_mass_range,
+    )
+
+    p = spec.complete
+    lo, hi = plausible_mass_range(p)
+    mass = p["mass"]
+    if lo <= mass <= hi:
+        return
+    hint = ""
+    if lo <= 1000.0 * mass <= hi:
+        hint = f" (looks like tonnes: mass is in kg, {mass:g} t = {1000.0 * mass:g} kg)"
+    default = "" if "mass" in spec.parameters else " (the default: give the mass of this ship)"
+    r_lo, r_hi = MASS_DISPLACEMENT_RATIO
+    raise ctx.error(
+        f"{spec.section}.mass",
+        mass,
+        f"implausible for the particulars{default}; allowed [{lo:.4g}, {hi:.4g}] kg, "
+        f"{r_lo:g} to {r_hi:g} times the displacement water_density * block_coefficient * "
+        f"length_pp * breadth * draught = {displacement_mass(p):.4g} kg{hint}",
+    )
 
 
 def parse_scenario(data: Mapping[str, Any], path: Path | str | None = None) -> Scenario:
@@ -807,6 +1085,7 @@ def parse_scenario(data: Mapping[str, Any], path: Path | str | None = None) -> S
     if master.start is not None and master.start not in names:
         raise ctx.error("master.start", master.start, "one of " + ", ".join(names))
     _sanity(ctx, specs)
+    _check_resources(ctx, master, specs)
     return Scenario(
         path, title, master, specs, list(add), list(remove), controls, data, default_wiring
     )

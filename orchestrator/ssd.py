@@ -10,6 +10,7 @@ scenario is the scenario loader's job (``orchestrator.scenario``).
 from __future__ import annotations
 
 import hashlib
+import re
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -93,6 +94,10 @@ class _Source:
         self.base = path if path.is_dir() else path.parent
         self.ssd_name = path.name if path.suffix.lower() == ".ssd" else SSD_FILE
 
+    def where(self, name: str) -> str:
+        """How messages name the file ``name`` of this source: archive:member, else its path."""
+        return f"{self.path}:{name}" if self.zip is not None else str(self.base / name)
+
     def read(self, name: str) -> bytes:
         try:
             if self.zip is not None:
@@ -103,21 +108,39 @@ class _Source:
             raise InteropError(f"{self.path}: has no file {name!r}") from None
 
 
+#: lexical forms of xs:double (XML Schema 1.0) and xs:int: what SSP files hold. Python's
+#: ``float`` and ``int`` would also take "1_000", "infinity" or "nan" spelled any way.
+_XS_DOUBLE = re.compile(r"\s*[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?\s*|\s*([+-]?INF|NaN)\s*")
+_XS_INT = re.compile(r"\s*[+-]?\d+\s*")
+#: what each SSP value type allows, for messages
+_ALLOWED = {
+    "Real": "a number (xs:double, e.g. 32.2, 1e-6, INF, NaN)",
+    "Integer": "an integer (xs:int, e.g. 10)",
+    "Enumeration": "an integer (xs:int, e.g. 10)",
+    "Boolean": "true, false, 1 or 0 (xs:boolean)",
+}
+
+
 def _value(type_: str, text: str | None, where: str) -> Any:
+    """The typed value of an attribute's text; ``where`` locates it (file, element and
+    attribute) in the ``InteropError`` for a missing or malformed one."""
     if text is None:
-        raise InteropError(f"{where}: no value")
-    try:
-        if type_ == "Real":
-            return float(text)
-        if type_ in ("Integer", "Enumeration"):
-            return int(text)
-        if type_ == "Boolean":
-            if text.strip().lower() not in ("true", "false", "1", "0"):
-                raise ValueError(text)
-            return text.strip().lower() in ("true", "1")
+        raise InteropError(f"{where} missing: {_ALLOWED.get(type_, 'a string')}")
+    if type_ == "Real" and _XS_DOUBLE.fullmatch(text):
+        return float(text)
+    if type_ in ("Integer", "Enumeration") and _XS_INT.fullmatch(text):
+        return int(text)
+    if type_ == "Boolean" and text.strip().lower() in ("true", "false", "1", "0"):
+        return text.strip().lower() in ("true", "1")
+    if type_ not in _ALLOWED:
         return text
-    except ValueError:
-        raise InteropError(f"{where}: {text!r} is not a valid {type_}") from None
+    raise InteropError(f"{where} = {text!r} is invalid: {_ALLOWED[type_]}")
+
+
+def _attribute(el: ET.Element, name: str, type_: str, where: str, element: str) -> Any:
+    """Attribute ``name`` of ``el`` as ``type_``, or None when absent."""
+    text = el.get(name)
+    return None if text is None else _value(type_, text, f"{where}: {element} {name}")
 
 
 def _parameter_set(root: ET.Element, where: str) -> dict[str, tuple[str, Any]]:
@@ -127,7 +150,8 @@ def _parameter_set(root: ET.Element, where: str) -> dict[str, tuple[str, Any]]:
         for type_ in ("Real", "Integer", "Boolean", "String", "Enumeration"):
             el = p.find(qname("ssv", type_))
             if el is not None:
-                out[name] = (type_, _value(type_, el.get("value"), f"{where}: parameter {name}"))
+                located = f"{where}: ssv:Parameter {name!r}: ssv:{type_} value"
+                out[name] = (type_, _value(type_, el.get("value"), located))
                 break
         else:
             raise InteropError(
@@ -140,7 +164,7 @@ def read_ssd(path: Path | str) -> SsdSystem:
     """Parse the system of an SSP archive, folder or .ssd file (component parameter sets
     included). Raises ``InteropError`` naming the file for anything it cannot use."""
     src = _Source(Path(path))
-    where = f"{src.path}:{src.ssd_name}"
+    where = src.where(src.ssd_name)
     try:
         root = ET.fromstring(src.read(src.ssd_name))
     except ET.ParseError as error:
@@ -169,7 +193,7 @@ def read_ssd(path: Path | str) -> SsdSystem:
                 )
             source = b.get("source")
             if source:
-                pwhere = f"{src.path}:{source}"
+                pwhere = src.where(source)
                 try:
                     pset = ET.fromstring(src.read(source))
                 except ET.ParseError as error:
@@ -192,21 +216,26 @@ def read_ssd(path: Path | str) -> SsdSystem:
     out = SsdSystem(root.get("name", src.path.stem), components, connections)
     exp = root.find(qname("ssd", "DefaultExperiment"))
     if exp is not None:
-        out.start_time = float(exp.get("startTime", 0.0))
-        out.stop_time = float(exp.get("stopTime")) if exp.get("stopTime") else None
+        experiment = "ssd:DefaultExperiment"
+        start = _attribute(exp, "startTime", "Real", where, experiment)
+        out.start_time = 0.0 if start is None else start
+        out.stop_time = _attribute(exp, "stopTime", "Real", where, experiment)
         for ann in exp.iterfind(f"{qname('ssd', 'Annotations')}/{qname('ssc', 'Annotation')}"):
             if ann.get("type") == OSP_ANNOTATION:
                 fixed = ann.find(
                     f"{qname('osp', 'Algorithm')}/{qname('osp', 'FixedStepAlgorithm')}"
                 )
                 if fixed is not None and fixed.get("baseStepSize"):
-                    out.step_size = float(fixed.get("baseStepSize"))
+                    out.step_size = _attribute(
+                        fixed, "baseStepSize", "Real", where, "osp:FixedStepAlgorithm"
+                    )
             elif ann.get("type") == GS_ANNOTATION:
                 m = ann.find(qname("gs", "Master"))
                 if m is not None:
                     for key, conv in MASTER_ATTRIBUTES.items():
                         if m.get(key) is not None:
-                            out.master[key] = conv(m.get(key))
+                            type_ = {float: "Real", int: "Integer"}.get(conv, "String")
+                            out.master[key] = _attribute(m, key, type_, where, "gs:Master")
                     if m.get("order"):
                         out.master["order"] = m.get("order").split()
                     if m.get("start"):

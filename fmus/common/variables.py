@@ -33,14 +33,28 @@ VariableType = Literal["Real", "Integer", "Boolean", "String"]
 
 
 class ParameterError(ValueError):
-    """A parameter value outside its allowed range; the message names both."""
+    """A parameter value outside its allowed range; the message names both.
 
-    def __init__(self, name: str, value: Any, allowed: str, unit: str | None = None) -> None:
+    ``reason`` says what is wrong before the allowed range when the range alone would not
+    (``"must be finite"`` for an infinite value: ``inf`` is never inside a range)."""
+
+    def __init__(
+        self,
+        name: str,
+        value: Any,
+        allowed: str,
+        unit: str | None = None,
+        reason: str | None = None,
+    ) -> None:
         self.name = name
         self.value = value
         self.allowed = allowed
+        self.reason = reason
         unit_text = f" {unit}" if unit and unit != "1" else ""
-        super().__init__(f"parameter '{name}' = {value!r}{unit_text} is invalid: allowed {allowed}")
+        because = f"{reason}; " if reason else ""
+        super().__init__(
+            f"parameter '{name}' = {value!r}{unit_text} is invalid: {because}allowed {allowed}"
+        )
 
 
 @dataclass(frozen=True)
@@ -78,7 +92,8 @@ class Variable:
         return "continuous" if self.type == "Real" else "discrete"
 
     def allowed_text(self) -> str:
-        """Human-readable allowed range, e.g. ``(0, inf) kg``."""
+        """The allowed range in interval form, e.g. ``(0, inf) kg`` (as the FMU documentation
+        and the FMU's log write it: ``(`` or ``)`` marks an end that is itself not allowed)."""
         if self.choices:
             return "one of " + ", ".join(repr(c) for c in self.choices)
         if self.type == "Boolean":
@@ -93,6 +108,26 @@ class Variable:
         auto = " or NaN (derived from the main particulars)" if self.auto else ""
         return f"{left}{lo}, {hi}{right}{unit}{auto}"
 
+    def allowed_phrase(self) -> str:
+        """The allowed values in words for messages: a one-sided range as ``> 0 m`` or
+        ``>= 0.01 m`` (not ``(0, inf) m``), a two-sided one as ``(0, 150] m``, no bounds as
+        ``any finite number``. ``allowed_text`` keeps the interval form of the FMU docs."""
+        if self.choices or self.type in ("Boolean", "String"):
+            return self.allowed_text()
+        unit = "" if self.unit == "1" else f" {self.unit}"
+        auto = " or NaN (derived from the main particulars)" if self.auto else ""
+        lo, hi = self.minimum, self.maximum
+        if lo is not None and hi is not None:
+            left = "(" if self.min_exclusive else "["
+            right = ")" if self.max_exclusive else "]"
+            return f"{left}{lo:g}, {hi:g}{right}{unit}{auto}"
+        if lo is not None:
+            return f"{'>' if self.min_exclusive else '>='} {lo:g}{unit}{auto}"
+        if hi is not None:
+            return f"{'<' if self.max_exclusive else '<='} {hi:g}{unit}{auto}"
+        number = "any integer" if self.type == "Integer" else "any finite number"
+        return f"{number}{f' (in{unit})' if unit else ''}{auto}"
+
     def check(self, value: Any) -> None:
         """Raise ``ParameterError`` unless ``value`` is allowed for this variable."""
         if self.type == "Real":
@@ -103,11 +138,13 @@ class Variable:
             if math.isnan(x):
                 if self.auto:
                     return
-                raise ParameterError(self.name, value, self.allowed_text(), self.unit)
-            if math.isinf(x) and (self.minimum is not None or self.maximum is not None):
-                raise ParameterError(self.name, value, self.allowed_text(), self.unit)
+                raise ParameterError(
+                    self.name, value, self.allowed_phrase(), self.unit, reason="not a number"
+                )
             if math.isinf(x):
-                raise ParameterError(self.name, value, "a finite number", self.unit)
+                raise ParameterError(
+                    self.name, value, self.allowed_phrase(), self.unit, reason="must be finite"
+                )
             if self.minimum is not None and (
                 x < self.minimum or (self.min_exclusive and x == self.minimum)
             ):

@@ -22,7 +22,9 @@ Both return a ``HullMesh``: ``vertices (n, 3)``, ``triangles (m, 3)`` and the de
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -588,3 +590,102 @@ def _check_extent(
             f"{where}: keel at z = {hi[2]:g} m but draught = {draught:g} m: the body frame has "
             "its origin at the waterline with z down (is the mesh z-up or based at the keel?)"
         )
+
+
+# --- memory estimate ------------------------------------------------------------------------
+# What a hull mesh costs in memory before it is built, so a scenario can be refused up front
+# (``fmus.seabed.parameters.estimated_mesh_bytes`` adds what the Seabed builds on it). Bytes
+# measured with tracemalloc (numpy 2, 64-bit) on generated hulls of the reference ship from
+# 35 000 to 550 000 panels and on STL and OBJ files of them.
+
+#: kept per panel of a built mesh: vertices, triangles, centroids, normals, areas
+MESH_BYTES_PER_PANEL = 92
+#: peak per panel while a hull is generated: the section rings, the index arrays of the loft
+#: and the corner, cross-product and norm temporaries of ``HullMesh``
+GENERATED_PEAK_BYTES_PER_PANEL = 290
+#: least peak of a generation, whatever the resolution: the sections of the block-coefficient
+#: solve (``_underwater_volume``), which exceed the mesh's own below about 25 000 panels
+GENERATED_PEAK_MIN_BYTES = int(6.5 * 2**20)
+#: peak per panel while a mesh file is read and checked by trimesh (text parsing, merged
+#: vertices, edge adjacency of the watertightness test), by format
+LOADED_PEAK_BYTES_PER_PANEL = {"binary stl": 600, "ascii stl": 1400, "obj": 550}
+#: kept per panel of a read mesh while the contact structures are built: the mesh and the part
+#: of trimesh's cyclic garbage the collector has not freed yet (92 to 360 measured)
+LOADED_KEPT_BYTES_PER_PANEL = 250
+#: typical file bytes per triangle of a text mesh (ASCII STL about 195, OBJ about 38 as trimesh
+#: writes them); a binary STL file states its triangle count in its header
+TEXT_FILE_BYTES_PER_PANEL = {"ascii stl": 190, "obj": 36}
+
+
+def generated_panel_count(
+    length_pp: float,
+    breadth: float,
+    depth: float,
+    resolution: float,
+    bow_shape: str = "v_bow",
+    bulb_radius: float = 2.5,
+    bulb_length: float = 5.0,
+    stem_rake: float = 0.0,
+) -> int:
+    """Triangles of ``generate_hull`` at ``resolution``, from the loft's structure (stations x
+    ring directions x 2) without building it; high by at most a few stations (those that
+    coincide with the station grid are counted apart)."""
+    stations = max(int(math.ceil(length_pp / resolution)), 8) + 1 + 3  # + parallel ends, midship
+    if stem_rake > 0.0:
+        stations += 1  # the forefoot knuckle
+    if bow_shape == "bulbous":
+        stations += max(int(math.ceil((bulb_length - bulb_radius) / resolution)), 1) + 1
+        stations += max(int(math.ceil(0.5 * math.pi * bulb_radius / resolution)), 3)
+    k = max(4 * int(math.ceil((2.0 * breadth + 2.0 * depth) / resolution / 4.0)), 16)
+    return 2 * k * stations  # two triangles per ring quad, and the two end fans
+
+
+def hull_surface_area(
+    length_pp: float, breadth: float, depth: float, block_coefficient: float
+) -> float:
+    """Approximate total surface [m2] of the generated hull (bottom, sides, deck, ends): the
+    girth 2 (B + D) times Lpp, times 0.3 + 0.72 Cb for the fining toward the ends (within 4 %
+    of the generated hulls for Cb 0.5 to 0.95)."""
+    return 2.0 * (breadth + depth) * length_pp * (0.3 + 0.72 * block_coefficient)
+
+
+def mesh_file_panels(path: str | Path) -> tuple[int, str]:
+    """(triangles, format) of a mesh file without reading it whole: a binary STL's header
+    count, else the file size over the typical bytes per triangle of its text format."""
+    path = Path(path)
+    size = path.stat().st_size
+    if path.suffix.lower() == ".stl":
+        with open(path, "rb") as f:
+            header = f.read(84)
+        if len(header) == 84:
+            count = int.from_bytes(header[80:84], "little")
+            if size == 84 + 50 * count:
+                return count, "binary stl"
+        return int(size / TEXT_FILE_BYTES_PER_PANEL["ascii stl"]) + 1, "ascii stl"
+    return int(size / TEXT_FILE_BYTES_PER_PANEL["obj"]) + 1, "obj"
+
+
+def hull_mesh_bytes(parameters: Mapping[str, Any]) -> tuple[int, float, float]:
+    """(panels, peak bytes while the mesh is generated or read, bytes it keeps) of the hull the
+    Seabed ``parameters`` describe: the file of ``hull_mesh_file``, else the generated hull."""
+    p = parameters
+    path = str(p.get("hull_mesh_file") or "")
+    if path and Path(path).is_file():
+        panels, fmt = mesh_file_panels(path)
+        return (
+            panels,
+            float(LOADED_PEAK_BYTES_PER_PANEL[fmt] * panels),
+            float(LOADED_KEPT_BYTES_PER_PANEL * panels),
+        )
+    panels = generated_panel_count(
+        float(p["length_pp"]),
+        float(p["breadth"]),
+        float(p["depth"]),
+        float(p["mesh_resolution"]),
+        bow_shape=str(p.get("bow_shape", "v_bow")),
+        bulb_radius=float(p.get("bulb_radius", 2.5)),
+        bulb_length=float(p.get("bulb_length", 5.0)),
+        stem_rake=float(p.get("stem_rake_angle", 0.0)),
+    )
+    peak = max(GENERATED_PEAK_MIN_BYTES, GENERATED_PEAK_BYTES_PER_PANEL * panels)
+    return panels, float(peak), float(MESH_BYTES_PER_PANEL * panels)

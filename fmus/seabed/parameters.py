@@ -12,6 +12,9 @@ Depth 17.0 m and bilge radius 2.0 m are not given there: typical of a 174 m prod
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
 
 from ..common.ports import pose_inputs
 from ..common.rock_geometry import rock_parameters
@@ -24,7 +27,8 @@ from ..common.variables import (
     parameter,
     real_output,
 )
-from .hull_mesh import BOW_SHAPES, STERN_SHAPES
+from .contact_search import BLOCK_EDGES_PER_PANEL, MAX_AUTO_BLOCKS
+from .hull_mesh import BOW_SHAPES, STERN_SHAPES, hull_mesh_bytes, hull_surface_area
 
 SEABED_TYPES = ("rock", "soft")
 
@@ -259,3 +263,81 @@ OUTPUT_NAMES = tuple(v.name for v in OUTPUTS)
 
 PARAMETERS: tuple[Variable, ...] = HULL_PARAMETERS + ROCK_PARAMETERS + tuple(SOIL_PARAMETERS)
 VARIABLES: tuple[Variable, ...] = PARAMETERS + INPUTS + OUTPUTS
+
+
+# --- memory estimate ------------------------------------------------------------------------
+# What the Seabed builds on its hull, added to the mesh's own cost (``hull_mesh.hull_mesh_bytes``),
+# so that a scenario asking for more memory than there is can be refused before anything is
+# built. Bytes measured with tracemalloc (numpy 2, 64-bit) on the reference ship's hulls of
+# 9 000 to 550 000 panels, with automatic and given contact block sizes of 0.25 to 10 m.
+
+#: soft bed: the soil model's per-panel tables (strip order, corner offsets, panel table) at
+#: their peak while built
+SOIL_BYTES_PER_PANEL = 460
+#: rock: one occupied block of the contact grid (a panel set of ten small arrays and its key)
+GRID_BYTES_PER_BLOCK = 1300
+#: rock: one panel listed in one block: 80 kept, about 90 more while the panels are binned
+GRID_BYTES_PER_ENTRY = 170
+#: rock: per panel while binning (corner coordinates, block index ranges)
+GRID_BYTES_PER_PANEL = 130
+#: occupied blocks ~ (a + b x panel edge / block edge) x hull surface / block edge^2: 1.5 for
+#: blocks larger than the panels, up to 2.5 for blocks a sixth of a panel (a slanted panel's
+#: bounding box reaches more blocks than the surface crosses)
+GRID_BLOCKS_PER_AREA = (1.5, 0.15)
+#: panel-in-block entries ~ (a + b x min(panel edge / block edge, 3)) x panels x
+#: (panel edge / block edge + 1)^2 (1.4 to 2.5 times the last two measured)
+GRID_ENTRIES_FACTOR = (1.45, 0.4)
+
+
+@dataclass(frozen=True)
+class MeshEstimate:
+    """Estimated memory of a Seabed's hull (``estimated_mesh_bytes``).
+
+    ``panels``: triangles of the mesh; ``mesh_bytes``: peak while the mesh is generated or
+    read; ``contact_bytes``: the rock contact grid or the soft soil's tables built on it;
+    ``total_bytes``: the peak of the whole build; ``block_size`` [m] and ``blocks``: the rock
+    contact grid's block edge and occupied blocks (0 on a soft bed)."""
+
+    panels: int
+    mesh_bytes: float
+    contact_bytes: float
+    total_bytes: float
+    block_size: float = 0.0
+    blocks: float = 0.0
+
+
+def estimated_mesh_bytes(parameters: Mapping[str, Any]) -> MeshEstimate:
+    """Estimated peak memory of the Seabed's hull mesh and what it builds on it for checked
+    Seabed ``parameters`` (the FMU's names), without building anything: the mesh, then the rock
+    contact grid (``contact_search.ContactGrid``) or the soft soil's tables. Within a factor
+    1.5 of the measured peak (tested)."""
+    p = parameters
+    panels, mesh_peak, kept = hull_mesh_bytes(p)
+    length, breadth, depth = float(p["length_pp"]), float(p["breadth"]), float(p["depth"])
+    area = hull_surface_area(length, breadth, depth, float(p["block_coefficient"]))
+    if p["seabed_type"] == "soft":
+        contact = float(SOIL_BYTES_PER_PANEL * panels)
+        return MeshEstimate(panels, mesh_peak, contact, max(mesh_peak, kept + contact))
+    edge = math.sqrt(2.0 * area / panels)  # leg of the mean right-isosceles panel
+    bulb = float(p["bulb_length"]) if p["bow_shape"] == "bulbous" else 0.0
+    extent = (length + bulb, breadth, depth)
+
+    def grid_blocks(h: float) -> float:  # the whole grid: the bounding box padded by a block
+        return math.prod(math.ceil(e / h) + 2 for e in extent)
+
+    h = float(p["contact_block_size"])
+    if not math.isfinite(h):  # as contact_search.auto_block_size
+        h = BLOCK_EDGES_PER_PANEL * edge
+        while grid_blocks(h) > MAX_AUTO_BLOCKS:
+            h *= 1.25
+    ratio = edge / h
+    a, b = GRID_BLOCKS_PER_AREA
+    blocks = min((a + b * ratio) * area / h**2, grid_blocks(h))
+    a, b = GRID_ENTRIES_FACTOR
+    entries = (a + b * min(ratio, 3.0)) * panels * (ratio + 1.0) ** 2
+    contact = (
+        GRID_BYTES_PER_BLOCK * blocks
+        + GRID_BYTES_PER_ENTRY * entries
+        + GRID_BYTES_PER_PANEL * panels
+    )
+    return MeshEstimate(panels, mesh_peak, contact, max(mesh_peak, kept + contact), h, blocks)

@@ -11,6 +11,8 @@ The direct mode of the orchestrator checks parameters against the same tuple
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
+from typing import Any
 
 from ..common.constants import SEAWATER_DENSITY
 from ..common.ports import pose_outputs
@@ -31,6 +33,29 @@ WATER_DENSITY_MAX = 2000.0
 #: largest ship mass [kg]: the displacement rho C_B L B T at the upper ends of the ranges of
 #: water_density, block_coefficient (1), length_pp, breadth and draught (docs/theory.md §1.1)
 MASS_MAX = WATER_DENSITY_MAX * SHIP_LENGTH_MAX * SHIP_BREADTH_MAX * SHIP_DRAUGHT_MAX
+#: plausible ship mass as a multiple of the displacement rho C_B L B T of the particulars: a
+#: floating ship's mass is its displacement (ratio 1 for the hull the particulars describe);
+#: a factor 2 either way allows particulars given roughly and refuses a mass in tonnes (1/1000)
+#: or so small that the hull's added masses, which scale with rho L^4 and not with the mass,
+#: leave the sway-yaw mass matrix indefinite (below about 0.15 displacements)
+MASS_DISPLACEMENT_RATIO = (0.5, 2.0)
+
+
+def displacement_mass(parameters: Mapping[str, Any]) -> float:
+    """rho C_B L B T [kg] of complete ShipDynamics ``parameters``: the mass of the water the hull
+    displaces at its draught."""
+    p = parameters
+    return float(
+        p["water_density"] * p["block_coefficient"] * p["length_pp"] * p["breadth"] * p["draught"]
+    )
+
+
+def plausible_mass_range(parameters: Mapping[str, Any]) -> tuple[float, float]:
+    """[kg] the masses ``MASS_DISPLACEMENT_RATIO`` allows for the particulars of ``parameters``:
+    checked before anything is derived from the mass (added masses, inertias)."""
+    displaced = displacement_mass(parameters)
+    lo, hi = MASS_DISPLACEMENT_RATIO
+    return lo * displaced, hi * displaced
 
 
 def _positive(name: str, start: float, unit: str, description: str, **kw) -> Variable:

@@ -24,6 +24,7 @@ inputs of the previous communication point.
 
 from __future__ import annotations
 
+import os
 import shutil
 import time as _time
 from collections.abc import Mapping, Sequence
@@ -326,20 +327,28 @@ def export_osp(
     match (same system; see ``group_connections``).
 
     Returns the path of ``OspSystemStructure.xml``. Existing files of the same names are
-    replaced; nothing else in ``out_dir`` is touched.
+    replaced; nothing else in ``out_dir`` is touched. An FMU of the scenario that already lies
+    in ``out_dir`` is used where it is, under its own name.
     """
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
     system = system_spec(scenario, fmus)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    sources = export_file_names(system.fmus)
+    # an FMU that already lies in out_dir (a foreign FMU beside the export) keeps its name and
+    # is not copied onto itself; naming it first keeps another FMU of the same file name from
+    # being copied over it
+    here = out.resolve()
+    in_place = {i: p for i, p in system.fmus.items() if Path(p).resolve().parent == here}
+    sources = export_file_names({**in_place, **system.fmus})
     written: set[str] = set()
     for inst, path in system.fmus.items():
         name = sources[inst]
         if name in written:
             continue
-        shutil.copyfile(path, out / name)
+        target = out / name
+        if not (target.exists() and os.path.samefile(path, target)):
+            shutil.copyfile(path, target)
         md = load_fmu_file(path).model_description
         # libcosim looks for <FMU file stem>_OspModelDescription.xml beside the FMU
         (out / f"{Path(name).stem}_OspModelDescription.xml").write_text(

@@ -67,7 +67,11 @@ def test_base_scenario_is_valid(tmp_path: Path) -> None:
             ["ship.initial_surge_velocity = -5.0", ">= 0 m/s"],
         ),
         # rock above the water
-        ("rock_depth = 9.5", "rock_depth = -2.0", ["seabed.rock_depth = -2.0", "(0, inf) m"]),
+        (
+            "rock_depth = 9.5",
+            "rock_depth = -2.0",
+            ["seabed.rock_depth = -2.0", "out of range; allowed > 0 m"],
+        ),
         ("rock_depth = 9.5", "rock_depth = 0.0", ["seabed.rock_depth = 0.0"]),
         # unknown algorithm
         (
@@ -164,6 +168,82 @@ def test_one_clear_error(tmp_path: Path, old: str, new: str, fragments: list[str
     message = error_of(tmp_path, BASE.replace(old, new, 1))
     for fragment in fragments:
         assert fragment in message, (fragment, message)
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "fragments", "absent"),
+    [
+        # a mass in kg far below the displacement: named, with its plausible range, before
+        # any derived coefficient (an indefinite added-mass matrix) can be blamed
+        (
+            "[ship]\n",
+            "[ship]\nmass = 1\n",
+            ["ship.mass = 1.0 is invalid: implausible for the particulars; allowed [2.529e+07, "
+             "1.012e+08] kg", "displacement", "= 5.059e+07 kg"],
+            ["clarke", "looks like"],
+        ),
+        (
+            "[ship]\n",
+            "[ship]\nmass = 50500\n",
+            ["ship.mass = 50500.0", "looks like tonnes: mass is in kg, 50500 t = 5.05e+07 kg"],
+            [],
+        ),
+        # a new hull with the default mass: the message says the mass is the default
+        (
+            "[ship]\n",
+            "[ship]\nlength_pp = 60.0\nbreadth = 12.0\ndraught = 4.0\n",
+            ["ship.mass = 50500000.0", "(the default: give the mass of this ship)"],
+            [],
+        ),
+        # plausible but out of range: not a unit slip
+        (
+            "[ship]\n",
+            "[ship]\nbreadth = 200\n",
+            ["ship.breadth = 200.0 is invalid: out of range; allowed (0, 150] m"],
+            ["looks like", "mm"],
+        ),
+        # infinite: "must be finite", and an open upper bound reads "> 0"
+        (
+            "rock_depth = 9.5",
+            "rock_depth = inf",
+            ["seabed.rock_depth = inf is invalid: must be finite; allowed > 0 m"],
+            ["(0, inf)"],
+        ),
+        (
+            "[ship]\n",
+            "[ship]\nbreadth = -inf\n",
+            ["ship.breadth = -inf is invalid: must be finite; allowed (0, 150] m"],
+            ["looks like"],
+        ),
+        (
+            "[ship]\n",
+            "[ship]\ninitial_north = inf\n",
+            ["ship.initial_north = inf is invalid: must be finite; allowed any finite number"],
+            ["inf)"],
+        ),
+        (
+            "[ship]\n",
+            "[ship]\nbreadth = nan\n",
+            ["ship.breadth = nan is invalid: not a number; allowed (0, 150] m"],
+            [],
+        ),
+        (
+            "[seabed]\n",
+            "[seabed]\nmesh_resolution = 0.001\n",
+            ["seabed.mesh_resolution = 0.001 is invalid: out of range; allowed >= 0.01 m"],
+            ["inf"],
+        ),
+    ],
+)  # fmt: skip
+def test_messages_name_the_users_key_and_the_real_problem(
+    tmp_path: Path, old: str, new: str, fragments: list[str], absent: list[str]
+) -> None:
+    assert old in BASE
+    message = error_of(tmp_path, BASE.replace(old, new, 1))
+    for fragment in fragments:
+        assert fragment in message, (fragment, message)
+    for fragment in absent:
+        assert fragment not in message, (fragment, message)
 
 
 def test_missing_ship_section(tmp_path: Path) -> None:

@@ -190,6 +190,7 @@ def _run(
     finally:
         close_bar()
     result.scenario_path = scenario.path
+    result.hydrostatics = scenario.hydrostatics
     result.summary = summary_of(scenario, result)
     return result
 

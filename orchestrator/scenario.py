@@ -22,6 +22,7 @@ file's folder.
 from __future__ import annotations
 
 import copy
+import logging
 import math
 import os
 import re
@@ -45,7 +46,17 @@ from groundsim.orchestrator.coupling.connections import (
 )
 from groundsim.orchestrator.coupling.master import load_fmu_file
 from groundsim.orchestrator.coupling.time_grid import steps_per_output, whole_steps
+from groundsim.orchestrator.loading_condition import (
+    LOADING_KEYS,
+    LoadingError,
+    check_source,
+    finite_number,
+    hull_loading,
+    scenario_record,
+)
 from groundsim.orchestrator.ssd import InteropError, extract_fmus, is_ssp, read_ssd
+
+log = logging.getLogger("groundsim.scenario")
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -164,6 +175,8 @@ class Scenario:
     controls: dict[str, Any]
     data: dict[str, Any]  #: the raw TOML data (for ``with_values``)
     default_wiring: bool = True  #: [connections] default: start from the port-derived wiring
+    #: the hydrostatics used, for run.json (``loading_condition``; None without a ship)
+    hydrostatics: dict[str, Any] | None = None
 
     def role(self, role: str) -> FmuSpec | None:
         for spec in self.fmus:
@@ -1015,6 +1028,71 @@ def _check_mass(ctx: _Context, spec: FmuSpec) -> None:
     )
 
 
+def _loading_keys(ctx: _Context, data: Mapping[str, Any]) -> dict[str, Any]:
+    """The [ship] keys the loader reads itself (``loading_condition.LOADING_KEYS``), checked."""
+    table = data.get("ship")
+    if not isinstance(table, dict):
+        return {"hydrostatics": "scenario"}
+    out = {k: table[k] for k in LOADING_KEYS if k in table}
+    source = out.setdefault("hydrostatics", "scenario")
+    allowed = check_source(source)
+    if allowed is not None:
+        raise ctx.error("ship.hydrostatics", source, allowed)
+    for key in ("trim", "y_g"):
+        if key not in out:
+            continue
+        if source != "hull":
+            raise ctx.error(
+                f"ship.{key}",
+                out[key],
+                'only with ship.hydrostatics = "hull" (the loading is then solved on the hull)',
+            )
+        if not finite_number(out[key]):
+            raise ctx.error(f"ship.{key}", out[key], "a finite number [m]")
+        out[key] = float(out[key])
+    return out
+
+
+def _apply_loading(
+    ctx: _Context, specs: list[FmuSpec], loading: Mapping[str, Any]
+) -> dict[str, Any] | None:
+    """Fill the ship's hydrostatic parameters from the hull (``hydrostatics = "hull"``) and
+    return run.json's ``hydrostatics`` record (``orchestrator.loading_condition``)."""
+    ship = next((s for s in specs if s.role == "ship"), None)
+    if ship is None:
+        return None
+    if loading["hydrostatics"] != "hull":
+        return scenario_record(ship.complete)
+    if ship.fmu_path is not None or ship.model != ROLE_MODELS["ship"]:
+        raise ctx.error(
+            "ship.hydrostatics",
+            "hull",
+            f"only with the {ROLE_MODELS['ship']} model (a foreign ship FMU has its own)",
+        )
+    seabed = next((s for s in specs if s.role == "seabed"), None)
+    if seabed is not None and seabed.fmu_path is None and seabed.model == ROLE_MODELS["seabed"]:
+        hull = dict(seabed.complete)
+    else:  # no Seabed of ours: the hull it would generate from the ship's particulars
+        hull = {n: v.start for n, v in model_variables(ROLE_MODELS["seabed"]).items()}
+        hull.update({k: ship.complete[k] for k in hull if k in ship.complete})
+    try:
+        params, record, warnings = hull_loading(
+            ship.complete,
+            set(ship.parameters),
+            hull,
+            trim=loading.get("trim"),
+            y_g=loading.get("y_g", 0.0),
+            section=ship.section,
+        )
+    except LoadingError as error:
+        raise ctx.error(error.key, error.value, error.allowed) from None
+    for text in warnings:
+        log.warning("%s: %s", ctx.where, text)
+    ship.parameters.update(params)
+    ship.complete.update(params)
+    return record
+
+
 def parse_scenario(data: Mapping[str, Any], path: Path | str | None = None) -> Scenario:
     """Validate scenario ``data`` (a parsed TOML mapping); ``path`` names it in messages and
     anchors relative paths."""
@@ -1027,10 +1105,14 @@ def parse_scenario(data: Mapping[str, Any], path: Path | str | None = None) -> S
         raise ctx.error("title", title, "a string")
     master = _parse_master(ctx, data.get("master", {}))
     specs: list[FmuSpec] = []
+    loading = _loading_keys(ctx, data)
     for role in ("ship", "seabed", "structure"):
         if role not in data:
             continue
-        spec = _parse_fmu_section(ctx, data[role], role, role, ROLE_MODELS[role])
+        table = data[role]
+        if role == "ship" and isinstance(table, dict):
+            table = {k: v for k, v in table.items() if k not in LOADING_KEYS}
+        spec = _parse_fmu_section(ctx, table, role, role, ROLE_MODELS[role])
         if spec is not None:
             specs.append(spec)
     if "ship" not in data and not data.get("fmu"):
@@ -1059,6 +1141,7 @@ def parse_scenario(data: Mapping[str, Any], path: Path | str | None = None) -> S
     _copy_shared(specs, variables)
     _check_system(ctx, data, specs)
     _check_roles(ctx, specs)
+    hydrostatics = _apply_loading(ctx, specs, loading)
     for s in specs:  # the copied values are checked too (a copied value may be out of range)
         if s.fmu_path is None:
             for name, value in s.parameters.items():
@@ -1087,7 +1170,16 @@ def parse_scenario(data: Mapping[str, Any], path: Path | str | None = None) -> S
     _sanity(ctx, specs)
     _check_resources(ctx, master, specs)
     return Scenario(
-        path, title, master, specs, list(add), list(remove), controls, data, default_wiring
+        path,
+        title,
+        master,
+        specs,
+        list(add),
+        list(remove),
+        controls,
+        data,
+        default_wiring,
+        hydrostatics,
     )
 
 

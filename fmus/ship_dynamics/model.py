@@ -67,6 +67,12 @@ class ShipModel:
         full = self.mass_matrix
         if np.linalg.eigvalsh(full).min() <= 0.0:
             raise ValueError("mass matrix M_RB + M_A is not positive definite; check overrides")
+        #: the floating equilibrium (down, roll, pitch): the restoring is linear about it
+        self.equilibrium = (
+            float(p["equilibrium_down"]),
+            float(p["equilibrium_roll"]),
+            float(p["equilibrium_pitch"]),
+        )
         self._inv_lon = _inverse3(self._m_lon)
         self._inv_lat = _inverse3(self._m_lat)
         self._max_step = float(p["max_internal_step"])
@@ -132,7 +138,8 @@ class ShipModel:
     @property
     def potential_energy(self) -> float:
         c = self.coefficients
-        d, phi, theta = self._x[2], self._x[3], self._x[4]
+        d0, phi0, theta0 = self.equilibrium
+        d, phi, theta = self._x[2] - d0, self._x[3] - phi0, self._x[4] - theta0
         return 0.5 * (c.c33 * d * d + 2.0 * c.c35 * d * theta + c.c44 * phi * phi) + 0.5 * (
             c.c55 * theta * theta
         )
@@ -228,6 +235,7 @@ class ShipModel:
         m, xg, zg = c.mass, c.x_g, c.z_g
         ixx, iyy, izz, ixz = c.inertia_xx, c.inertia_yy, c.inertia_zz, c.inertia_xz
         c33, c35, c44, c55 = c.c33, c.c35, c.c44, c.c55
+        dn0, phi0, theta0 = self.equilibrium
         d33, d44, d55 = c.d33, c.d44, c.d55
         y_v, y_r, n_v, n_r = c.y_v, c.y_r, c.n_v, c.n_r
         cf, length = c.cross_flow, c.length
@@ -265,10 +273,11 @@ class ShipModel:
             phi_dot = p + qr * tth
             theta_dot = cph * q - sph * r
             psi_dot = qr / cth
-            # restoring: g = J^T grad(PE), PE = 1/2 [d phi theta] C [d phi theta]^T
-            fz = c33 * dn + c35 * theta
-            mphi = c44 * phi
-            mth = c35 * dn + c55 * theta
+            # restoring: g = J^T grad(PE), PE = 1/2 e C e^T, e = [d phi theta] - equilibrium
+            ed, ephi, eth = dn - dn0, phi - phi0, theta - theta0
+            fz = c33 * ed + c35 * eth
+            mphi = c44 * ephi
+            mth = c35 * ed + c55 * eth
             g1, g2, g3 = -sth * fz, cth * sph * fz, cth * cph * fz
             g4 = mphi
             g5 = mphi * sph * tth + mth * cph

@@ -30,6 +30,10 @@ NAN = math.nan
 
 #: upper end of the water_density range [kg/m3]
 WATER_DENSITY_MAX = 2000.0
+#: largest waterplane_coefficient: A_wl / (Lpp B) of a trimmed ship or one with overhangs
+#: exceeds 1 (a box at 10 deg trim: 1 / cos 10 deg = 1.015; a waterline 20 % longer than Lpp
+#: at full breadth: 1.2); 1.5 leaves room for both (docs/theory.md section 9.9)
+WATERPLANE_COEFFICIENT_MAX = 1.5
 #: largest ship mass [kg]: the displacement rho C_B L B T at the upper ends of the ranges of
 #: water_density, block_coefficient (1), length_pp, breadth and draught (docs/theory.md §1.1)
 MASS_MAX = WATER_DENSITY_MAX * SHIP_LENGTH_MAX * SHIP_BREADTH_MAX * SHIP_DRAUGHT_MAX
@@ -81,7 +85,14 @@ PARAMETERS: tuple[Variable, ...] = (
     _positive("breadth", 32.2, "m", "moulded breadth", maximum=SHIP_BREADTH_MAX),
     _positive("draught", 11.0, "m", "draught (even keel)", maximum=SHIP_DRAUGHT_MAX),
     _positive("block_coefficient", 0.80, "1", "block coefficient C_B", maximum=1.0),
-    _positive("waterplane_coefficient", 0.88, "1", "waterplane area coefficient C_WP", maximum=1.0),
+    _positive(
+        "waterplane_coefficient",
+        0.88,
+        "1",
+        "waterplane area coefficient C_WP = A_wl / (length_pp breadth); above 1 where the "
+        "waterline is longer than Lpp (overhangs, trim)",
+        maximum=WATERPLANE_COEFFICIENT_MAX,
+    ),
     _positive("mass", 5.05e7, "kg", "ship mass = displacement mass", maximum=MASS_MAX),
     parameter(
         "x_g",
@@ -110,6 +121,32 @@ PARAMETERS: tuple[Variable, ...] = (
     _positive("gm_transverse", 2.5, "m", "transverse metacentric height GM_T", maximum=100.0),
     _positive(
         "gm_longitudinal", 180.0, "m", "longitudinal metacentric height GM_L", maximum=10000.0
+    ),
+    # the floating equilibrium: where the hydrostatic restoring vanishes (0: upright at the
+    # design waterline; the scenario loader sets it from the hull, docs/theory.md section 9.6)
+    parameter(
+        "equilibrium_down",
+        0.0,
+        "m",
+        "down position of the body origin at the floating equilibrium",
+        minimum=-50.0,
+        maximum=50.0,
+    ),
+    parameter(
+        "equilibrium_roll",
+        0.0,
+        "rad",
+        "roll angle (heel) at the floating equilibrium",
+        minimum=-1.2,
+        maximum=1.2,
+    ),
+    parameter(
+        "equilibrium_pitch",
+        0.0,
+        "rad",
+        "pitch angle at the floating equilibrium (positive: bow up, trimmed by the stern)",
+        minimum=-1.0,
+        maximum=1.0,
     ),
     _auto(
         "radius_of_gyration_roll",
@@ -288,7 +325,7 @@ PARAMETERS: tuple[Variable, ...] = (
         "initial_down",
         0.0,
         "m",
-        "initial heave displacement from equilibrium (down)",
+        "initial down position of the body origin (0: at the design waterline)",
         minimum=-50.0,
         maximum=50.0,
     ),

@@ -119,6 +119,8 @@ class RunResult:
     stats: dict[str, Any] = field(default_factory=dict)
     messages: list[str] = field(default_factory=list)
     mode: str = "fmi"
+    #: the ship's hydrostatics used and where they came from (``loading_condition``)
+    hydrostatics: dict[str, Any] | None = None
 
     @property
     def complete(self) -> bool:
@@ -139,6 +141,7 @@ class RunResult:
             "wall_time": self.wall_time,
             "stats": json_safe(self.stats),
             "fmu_messages": self.messages[-50:],
+            "hydrostatics": json_safe(self.hydrostatics),
             "versions": versions(),
         }
 

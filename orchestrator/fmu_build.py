@@ -206,7 +206,51 @@ def build_package_fmu(
                 project_files=[root],
                 documentation_folder=documentation,
             )
+        add_bytecode(Path(fmu))
         return Path(fmu)
+
+
+def add_bytecode(fmu: Path) -> int:
+    """Add hash-checked bytecode (PEP 552) of every Python file under ``resources/`` to the
+    FMU; returns how many.
+
+    Hosts extract an FMU into a new folder at every load, so without bytecode in the archive
+    every instantiation compiles the model's sources again (60 ms for the three FMUs here).
+    Timestamp-checked bytecode would not do: extraction does not keep modification times.
+    Hash-checked bytecode is valid wherever the source is byte for byte the same, and only for
+    this interpreter's version (``sys.implementation.cache_tag``); any other Python ignores it
+    and compiles as before.
+    """
+    import py_compile
+    import zipfile
+
+    tag = sys.implementation.cache_tag
+    if tag is None:  # pragma: no cover - an implementation without bytecode caching
+        return 0
+    with zipfile.ZipFile(fmu) as archive:
+        sources = {
+            n: archive.read(n)
+            for n in archive.namelist()
+            if n.startswith("resources/") and n.endswith(".py")
+        }
+    compiled: dict[str, bytes] = {}
+    with tempfile.TemporaryDirectory(prefix="groundsim_pyc_") as tmp:
+        for i, (name, source) in enumerate(sorted(sources.items())):
+            src, pyc = Path(tmp) / f"{i}.py", Path(tmp) / f"{i}.pyc"
+            src.write_bytes(source)
+            py_compile.compile(
+                str(src),
+                cfile=str(pyc),
+                dfile=name,
+                doraise=True,
+                invalidation_mode=py_compile.PycInvalidationMode.CHECKED_HASH,
+            )
+            folder, _, file = name.rpartition("/")
+            compiled[f"{folder}/__pycache__/{file[:-3]}.{tag}.pyc"] = pyc.read_bytes()
+    with zipfile.ZipFile(fmu, "a", zipfile.ZIP_DEFLATED) as archive:
+        for name, data in compiled.items():
+            archive.writestr(name, data)
+    return len(compiled)
 
 
 def build_fmu(model: str, out_dir: Path) -> Path:

@@ -253,6 +253,12 @@ def _cmd_sweep(args: Any) -> int:
         f"{outcome.invalid} invalid, {outcome.missing} missing; {outcome.ran} run now, "
         f"{outcome.skipped} skipped; {outcome.wall_time:.1f} s; table {outcome.table}"
     )
+    if outcome.interrupted:  # a signal's stop request: entry_point reports 143 for SIGTERM
+        print(
+            "groundsim sweep: interrupted; finished cases are kept, run the same command to resume",
+            file=sys.stderr,
+        )
+        return 130
     return 0 if outcome.missing == 0 else 1
 
 

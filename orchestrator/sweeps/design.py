@@ -35,6 +35,10 @@ values come from the inverse CDF of each distribution applied to a point of the 
 
 Either way the inputs of case ``i`` never depend on the order in which cases run. Every error
 is a ``SweepError`` naming the sweep file, the key, the value and what is allowed.
+
+Limits: a sweep expands to at most ``GROUNDSIM_MAX_SWEEP_CASES`` cases (default 1 000 000),
+checked before any case is generated; every distribution must give finite values (positive
+for a lognormal) over the whole range of probabilities a design can produce.
 """
 
 from __future__ import annotations
@@ -42,6 +46,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import os
 import sys
 import warnings
 from collections.abc import Mapping, Sequence
@@ -67,6 +72,21 @@ DISTRIBUTIONS = {
 }
 TOP_KEYS = ("base", "title", "seed", "cases", "design", "set", "list", "grid", "sample")
 
+#: the environment setting that bounds the number of cases of one sweep, and its default
+MAX_CASES_ENV = "GROUNDSIM_MAX_SWEEP_CASES"
+DEFAULT_MAX_SWEEP_CASES = 1_000_000
+#: memory a design takes before its first case runs: per case (the ``Case`` object, its id
+#: and input dict, the runner's plan entry) and per varied key of a case (the unit-cube point,
+#: the value and its dict slot); measured with tracemalloc on Python 3.11, 100 000 cases
+#: with 1 to 6 keys: 592 bytes + 42 per sampled key (docs/sweeps.md section 7)
+CASE_BYTES = 600
+KEY_BYTES = 48
+
+#: the probabilities a design produces lie in [U_MIN, U_MAX]: doubles in [0, 1) on a 2**-53
+#: grid, with 0 itself moved up to the first step so an unbounded tail never gives -inf
+U_MIN = 2.0**-53
+U_MAX = 1.0 - 2.0**-53
+
 
 class SweepError(ValueError):
     """A sweep file that cannot run; the message names file, key, value and what is allowed."""
@@ -83,6 +103,35 @@ class _Context:
         if value is _MISSING:
             return SweepError(f"{self.where}: {key}: missing; required: {allowed}")
         return SweepError(f"{self.where}: {key} = {value!r} is invalid; allowed: {allowed}")
+
+
+def max_sweep_cases() -> int:
+    """The most cases one sweep may have: ``GROUNDSIM_MAX_SWEEP_CASES`` (default 1 000 000)."""
+    text = os.environ.get(MAX_CASES_ENV)
+    if text is None or not text.strip():
+        return DEFAULT_MAX_SWEEP_CASES
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and value >= 1 and value == int(value)):
+        raise SweepError(
+            f"environment {MAX_CASES_ENV} = {text!r} is invalid; allowed: a whole number >= 1 "
+            "(the most cases one sweep may have)"
+        )
+    return int(value)
+
+
+def design_bytes(n_cases: int, n_keys: int) -> int:
+    """Estimated memory of a design of ``n_cases`` cases with ``n_keys`` varied keys."""
+    return n_cases * (CASE_BYTES + KEY_BYTES * n_keys)
+
+
+def _size(n: int) -> str:
+    for unit, scale in (("GB", 1e9), ("MB", 1e6), ("kB", 1e3)):
+        if n >= scale:
+            return f"{n / scale:.1f} {unit}"
+    return f"{n} B"
 
 
 def _is_number(x: Any) -> bool:
@@ -113,19 +162,34 @@ class Distribution:
             cum = cum / cum[-1]
             idx = np.minimum(np.searchsorted(cum, u, side="right"), len(values) - 1)
             return [values[int(i)] for i in idx]
+        u = np.clip(u, U_MIN, U_MAX)
         if self.kind == "uniform":
-            dist = stats.uniform(loc=p["low"], scale=p["high"] - p["low"])
+            x = stats.uniform(loc=p["low"], scale=p["high"] - p["low"]).ppf(u)
         elif self.kind == "triangular":
             width = p["high"] - p["low"]
             c = (p["mode"] - p["low"]) / width
-            dist = stats.triang(c, loc=p["low"], scale=width)
-        elif self.kind == "normal":
-            dist = stats.norm(loc=p["mean"], scale=p["std"])
-        else:  # lognormal, parameters of ln X
-            dist = stats.lognorm(s=p["sigma"], scale=math.exp(p["mu"]))
-        lo = dist.cdf(p["min"]) if p.get("min") is not None else 0.0
-        hi = dist.cdf(p["max"]) if p.get("max") is not None else 1.0
-        x = dist.ppf(lo + u * (hi - lo))
+            x = stats.triang(c, loc=p["low"], scale=width).ppf(u)
+        elif p.get("min") is None and p.get("max") is None:
+            if self.kind == "normal":
+                x = stats.norm(loc=p["mean"], scale=p["std"]).ppf(u)
+            else:  # lognormal, parameters of ln X
+                x = stats.lognorm(s=p["sigma"], scale=math.exp(p["mu"])).ppf(u)
+        else:
+            # truncated: the standard normal truncated to [a, b] (of X, or of ln X), whose
+            # quantiles scipy computes in the far tails too, where mapping u onto
+            # [F(min), F(max)] fails (both round to 1.0 beyond about 8 standard deviations)
+            lo, hi = p.get("min"), p.get("max")
+            if self.kind == "normal":
+                loc, scale = p["mean"], p["std"]
+            else:
+                loc, scale = p["mu"], p["sigma"]
+                lo = math.log(lo) if lo is not None and lo > 0 else None
+                hi = math.log(hi) if hi is not None else None
+            a = -math.inf if lo is None else (lo - loc) / scale
+            b = math.inf if hi is None else (hi - loc) / scale
+            x = loc + scale * stats.truncnorm(a, b).ppf(u)
+            if self.kind == "lognormal":
+                x = np.exp(x)
         if p.get("min") is not None:
             x = np.maximum(x, p["min"])
         if p.get("max") is not None:
@@ -184,7 +248,7 @@ def _parse_distribution(ctx: _Context, key: str, table: Any) -> Distribution:
         p = {"low": number("low"), "high": number("high")}
         if not p["high"] > p["low"]:
             raise ctx.error(f"{where}.high", p["high"], f"a number > low = {p['low']:g}")
-        return Distribution(kind, p)
+        return _checked(ctx, where, table, Distribution(kind, p))
     if kind == "triangular":
         p = {"low": number("low"), "mode": number("mode"), "high": number("high")}
         if not (p["low"] <= p["mode"] <= p["high"] and p["high"] > p["low"]):
@@ -193,7 +257,7 @@ def _parse_distribution(ctx: _Context, key: str, table: Any) -> Distribution:
                 p["mode"],
                 f"low <= mode <= high with low < high ({p['low']:g}, {p['high']:g})",
             )
-        return Distribution(kind, p)
+        return _checked(ctx, where, table, Distribution(kind, p))
     if kind == "normal":
         p = {"mean": number("mean"), "std": number("std", positive=True)}
     else:
@@ -208,7 +272,11 @@ def _parse_distribution(ctx: _Context, key: str, table: Any) -> Distribution:
         else:
             mean, std = number("mean", positive=True), number("std", positive=True)
             assert mean is not None and std is not None
-            s2 = math.log1p((std / mean) ** 2)
+            ratio = std / mean
+            if math.isfinite(ratio * ratio):
+                s2 = math.log1p(ratio * ratio)
+            else:  # (std/mean)² overflows: ln(1 + r²) = 2 ln r to double precision
+                s2 = 2.0 * (math.log(std) - math.log(mean))
             p = {"mu": math.log(mean) - 0.5 * s2, "sigma": math.sqrt(s2)}
     p["min"] = number("min", optional=True)
     p["max"] = number("max", optional=True)
@@ -216,7 +284,39 @@ def _parse_distribution(ctx: _Context, key: str, table: Any) -> Distribution:
         raise ctx.error(f"{where}.max", p["max"], f"a number > min = {p['min']:g}")
     if kind == "lognormal" and p["max"] is not None and p["max"] <= 0:
         raise ctx.error(f"{where}.max", p["max"], "a number > 0 (lognormal values are positive)")
-    return Distribution(kind, p)
+    return _checked(ctx, where, table, Distribution(kind, p))
+
+
+def _checked(
+    ctx: _Context, where: str, table: Mapping[str, Any], dist: Distribution
+) -> Distribution:
+    """Every probability a design can give must map to a finite value (positive for a
+    lognormal): parameters that are finite each can still overflow together (a lognormal
+    with sigma = 1000, a uniform from -1e308 to 1e308), or leave sigma = 0 (std/mean below
+    1e-154), which would give inf, nan or 0 for some or all cases."""
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            q = dist.ppf(np.array([U_MIN, 0.5, U_MAX]))
+        except (ArithmeticError, ValueError):  # math.exp(mu) overflowing, say
+            q = [math.nan] * 3
+    ok = all(math.isfinite(v) for v in q) and q[0] <= q[1] <= q[2]
+    if dist.kind == "lognormal":
+        ok = ok and q[0] > 0 and dist.params["sigma"] > 0
+    if not ok:
+        given = {k: v for k, v in table.items() if k != "distribution"}
+        of_ln = ""
+        if dist.kind == "lognormal":
+            of_ln = f" (of ln X: mu = {dist.params['mu']!r}, sigma = {dist.params['sigma']!r})"
+        raise ctx.error(
+            where,
+            given,
+            f"{dist.kind} parameters whose values are finite doubles"
+            + (" > 0" if dist.kind == "lognormal" else "")
+            + f" for every probability in [2**-53, 1 - 2**-53]; these{of_ln} give {q[0]!r} at"
+            f" 2**-53, {q[1]!r} at 0.5 and {q[2]!r} at 1 - 2**-53",
+        )
+    return dist
 
 
 def _q(key: str) -> str:
@@ -366,11 +466,32 @@ def load_sweep(path: Path | str, *, check_keys: bool = True) -> Sweep:
     p = Path(path)
     if not p.is_file():
         raise SweepError(f"{p}: sweep file not found")
+    return parse_sweep(_read_toml(p, "sweep file"), p.resolve(), check_keys=check_keys)
+
+
+def _read_toml(path: Path, what: str) -> dict[str, Any]:
+    """A TOML file's data; an unreadable file, bytes that are not UTF-8 (a file saved as
+    Latin-1, say) or bad TOML are one ``SweepError`` naming the file and the place."""
     try:
-        data = tomllib.loads(p.read_text(encoding="utf-8"))
+        raw = path.read_bytes()
+    except OSError as error:
+        raise SweepError(f"{path}: cannot read the {what}: {error.strerror or error}") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as error:
+        offset = error.start
+        line_start = raw.rfind(b"\n", 0, offset) + 1
+        line = raw.count(b"\n", 0, offset) + 1
+        column = len(raw[line_start:offset].decode("utf-8", "replace")) + 1
+        raise SweepError(
+            f"{path}: line {line}, column {column} (byte offset {offset}): byte "
+            f"0x{raw[offset]:02x} is not UTF-8; allowed: UTF-8 text (TOML files are UTF-8: "
+            "save the file as UTF-8)"
+        ) from None
+    try:
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
-        raise SweepError(f"{p}: not valid TOML: {error}") from None
-    return parse_sweep(data, p.resolve(), check_keys=check_keys)
+        raise SweepError(f"{path}: not valid TOML: {error}") from None
 
 
 def parse_sweep(
@@ -381,6 +502,7 @@ def parse_sweep(
     not one error per case."""
     path = Path(path).resolve() if path is not None else None
     ctx = _Context(path)
+    limit = max_sweep_cases()
     for key in data:
         if key not in TOP_KEYS:
             raise ctx.error(key, data[key], "the keys " + ", ".join(TOP_KEYS))
@@ -393,10 +515,7 @@ def parse_sweep(
     base_path = base_path.resolve()
     if not base_path.is_file():
         raise ctx.error("base", base, f"an existing scenario file ({base_path} does not exist)")
-    try:
-        base_data = tomllib.loads(base_path.read_text(encoding="utf-8"))
-    except tomllib.TOMLDecodeError as error:
-        raise SweepError(f"{base_path}: not valid TOML: {error}") from None
+    base_data = _read_toml(base_path, "base scenario")
     title = data.get("title", path.stem if path else "sweep")
     if not isinstance(title, str):
         raise ctx.error("title", title, "a string")
@@ -453,6 +572,10 @@ def parse_sweep(
                 raise ctx.error(where, values, allowed + " and finite start, stop")
             if not isinstance(num, int) or isinstance(num, bool) or num < 1:
                 raise ctx.error(f"{where}.num", num, "an integer >= 1")
+            if num > limit:  # before numpy allocates the axis
+                raise ctx.error(
+                    f"{where}.num", num, f"at most {limit} ({MAX_CASES_ENV}: cases per sweep)"
+                )
             values = [float(x) for x in np.linspace(start, stop, num)]
         if not isinstance(values, list) or not values:
             raise ctx.error(where, values, "a non-empty list of values or {start, stop, num}")
@@ -489,8 +612,15 @@ def parse_sweep(
         grid_axes=grid_axes,
         sample_vars=sample_vars,
     )
-    if sweep.n_cases > 10_000_000:
-        raise ctx.error("cases", sweep.n_cases, "at most 10 000 000 cases in one sweep")
+    n = sweep.n_cases  # a product of integers: exact however large, nothing generated yet
+    if n > limit:
+        n_s = sweep.n_sample if sample_vars else 1
+        raise SweepError(
+            f"{ctx.where}: cases = {n} (list {sweep.n_list} x grid {sweep.n_grid} x sample {n_s}) "
+            f"is invalid; allowed: at most {limit} cases ({MAX_CASES_ENV}); this design "
+            f"would take about {_size(design_bytes(n, len(sweep.varied_keys)))} of memory "
+            "before its first case runs"
+        )
     if check_keys:
         _check_keys(ctx, sweep, tables)
     return sweep
@@ -542,10 +672,14 @@ def _check_keys(ctx: _Context, sweep: Sweep, tables: Mapping[str, Mapping[str, A
 __all__ = [
     "SAMPLING_PLANS",
     "DISTRIBUTIONS",
+    "DEFAULT_MAX_SWEEP_CASES",
+    "MAX_CASES_ENV",
     "Case",
     "Distribution",
     "Sweep",
     "SweepError",
+    "design_bytes",
     "load_sweep",
+    "max_sweep_cases",
     "parse_sweep",
 ]

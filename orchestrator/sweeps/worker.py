@@ -1,8 +1,10 @@
-"""Dask worker plugin of the sweeps (kept apart so that importing ``groundsim.orchestrator.sweeps.runner``,
+"""Dask worker plugins of the sweeps (kept apart so that importing ``groundsim.orchestrator.sweeps.runner``,
 which every ``groundsim`` command does, does not import dask.distributed)."""
 
 from __future__ import annotations
 
+import signal
+import threading
 from typing import Any
 
 from distributed.diagnostics.plugin import WorkerPlugin
@@ -36,3 +38,19 @@ class CloseMastersPlugin(WorkerPlugin):
                 release_fmus()  # and the extraction folders: no atexit hook runs here
             except Exception:  # pragma: no cover - best effort at shutdown
                 pass
+
+
+class IgnoreSigintPlugin(WorkerPlugin):
+    """Make a worker process of the embedded LocalCluster ignore SIGINT.
+
+    Ctrl-C reaches the whole process group, and a Dask worker process dies of SIGINT, losing
+    its case. The sweep's own process stops the sweep instead (and asks the workers to stop
+    their cases at the next step). The workers started with the cluster inherit an ignored
+    SIGINT already; this covers the ones the nanny restarts after a worker died."""
+
+    name = "groundsim-ignore-sigint"
+    idempotent = True
+
+    def setup(self, worker: Any) -> None:
+        if threading.current_thread() is threading.main_thread():  # where a handler may be set
+            signal.signal(signal.SIGINT, signal.SIG_IGN)

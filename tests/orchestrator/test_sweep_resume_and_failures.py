@@ -154,14 +154,20 @@ def test_other_sweep_in_the_same_folder_is_refused(tmp_path) -> None:
 
 
 def test_a_dying_worker_loses_only_its_case(tmp_path, call_log) -> None:
-    path = write_sweep(
-        tmp_path, f'[list]\n"ship.initial_surge_velocity" = [4.0, {DIE_SPEED}, 5.0]\n'
-    )
-    out = run_sweep(path, tmp_path / "out", workers=2, runner=STUB)
-    assert (out.complete, out.failed, out.missing) == (2, 1, 0)
-    died = read_records(tmp_path / "out")["case_00001"]
+    # one worker: the dying case comes first, so the next case waits on the same worker
+    # both times it dies; that waiting case never ran and must not be charged an attempt
+    speeds = [DIE_SPEED, 4.0, 5.0, 4.5]
+    path = write_sweep(tmp_path, f'[list]\n"ship.initial_surge_velocity" = {speeds}\n')
+    out = run_sweep(path, tmp_path / "out", workers=1, runner=STUB)
+    assert (out.complete, out.failed, out.missing, out.ran) == (3, 1, 0, 5)
+    records = read_records(tmp_path / "out")
+    died = records["case_00000"]
     assert died["status"] == "failed" and died["attempts"] == 2
     assert "worker running this case died" in died["error"]
+    for case_id in ("case_00001", "case_00002", "case_00003"):
+        assert (records[case_id]["status"], records[case_id]["attempts"]) == ("complete", 1)
+    calls = sorted(c[0] for c in _calls(call_log))
+    assert calls == sorted([DIE_SPEED, DIE_SPEED, 4.0, 5.0, 4.5])  # each other case ran once
 
 
 def test_killed_sweep_resumes_without_recomputing(tmp_path, call_log) -> None:

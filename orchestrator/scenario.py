@@ -244,7 +244,7 @@ def load_scenario(path: Path | str) -> Scenario:
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as error:
-        raise ScenarioError(_not_utf8(p, raw, error)) from None
+        raise ScenarioError(not_utf8_message(p, raw, error)) from None
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
@@ -252,7 +252,7 @@ def load_scenario(path: Path | str) -> Scenario:
     return parse_scenario(data, p.resolve())
 
 
-def _not_utf8(path: Path, raw: bytes, error: UnicodeDecodeError) -> str:
+def not_utf8_message(path: Path, raw: bytes, error: UnicodeDecodeError) -> str:
     """The message for a file that is not UTF-8: where the first bad byte is (offset, line,
     column) and, when the line is ``key = ...``, the key whose value holds it."""
     offset = error.start

@@ -26,15 +26,21 @@ from __future__ import annotations
 
 import os
 import shutil
+import tempfile
 import time as _time
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 from xml.etree import ElementTree as ET
 
 import numpy as np
-from groundsim.orchestrator.coupling.master import load_fmu_file
+from groundsim.orchestrator.coupling.master import (
+    extraction_folder,
+    load_fmu_file,
+    uri_safe_folder,
+)
 from groundsim.orchestrator.interop.system import (
     SystemSpec,
     base_unit_attributes,
@@ -405,6 +411,25 @@ def _real_samples(observer: Any, slave: int, ref: int, count: int) -> np.ndarray
     return np.frombuffer(values, dtype=float).copy()
 
 
+@contextmanager
+def _loadable_tmpdir() -> Iterator[None]:
+    """TMPDIR, for libcosim's extraction of the FMUs, on a path pythonfmu 0.7 loads FMUs from
+    (``coupling.master.uri_safe_folder``): libcosim unpacks every FMU under TMPDIR when the
+    execution is created, and a TMPDIR with non-ASCII letters, % or # would crash it there."""
+    if uri_safe_folder(tempfile.gettempdir()):
+        yield
+        return
+    old = os.environ.get("TMPDIR")
+    os.environ["TMPDIR"] = extraction_folder()
+    try:
+        yield
+    finally:
+        if old is None:
+            os.environ.pop("TMPDIR", None)
+        else:
+            os.environ["TMPDIR"] = old
+
+
 def run_libcosim(
     path: Path | str,
     *,
@@ -456,10 +481,11 @@ def run_libcosim(
 
     log_output_level(CosimLogLevel.WARNING)  # libcosim's default level logs every FMI call
     wall = _time.perf_counter()
-    if is_ssp:
-        ex = CosimExecution.from_ssp_file(str(p), step_size=h_ns if step_size else None)
-    else:
-        ex = CosimExecution.from_osp_config_file(str(p))
+    with _loadable_tmpdir():
+        if is_ssp:
+            ex = CosimExecution.from_ssp_file(str(p), step_size=h_ns if step_size else None)
+        else:
+            ex = CosimExecution.from_osp_config_file(str(p))
     series = CosimObserver.create_time_series(buffer_size=n_steps + 1)
     last = CosimObserver.create_last_value()
     ex.add_observer(series)

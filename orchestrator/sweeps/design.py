@@ -55,7 +55,13 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from groundsim.orchestrator.scenario import Scenario, ScenarioError, parse_scenario, set_key_path
+from groundsim.orchestrator.scenario import (
+    Scenario,
+    ScenarioError,
+    not_utf8_message,
+    parse_scenario,
+    set_key_path,
+)
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -479,15 +485,7 @@ def _read_toml(path: Path, what: str) -> dict[str, Any]:
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as error:
-        offset = error.start
-        line_start = raw.rfind(b"\n", 0, offset) + 1
-        line = raw.count(b"\n", 0, offset) + 1
-        column = len(raw[line_start:offset].decode("utf-8", "replace")) + 1
-        raise SweepError(
-            f"{path}: line {line}, column {column} (byte offset {offset}): byte "
-            f"0x{raw[offset]:02x} is not UTF-8; allowed: UTF-8 text (TOML files are UTF-8: "
-            "save the file as UTF-8)"
-        ) from None
+        raise SweepError(not_utf8_message(path, raw, error)) from None
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:

@@ -17,6 +17,9 @@ below). Same FMUs, same macro step 0.02 s.
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -147,3 +150,26 @@ def test_an_fmu_failure_in_libcosim_ends_the_run_incomplete_with_rows_kept(toy_f
     assert not result.complete
     assert "B" in result.error and "0.5" in result.error
     assert result.timeseries.time[-1] == pytest.approx(0.5)
+
+
+def test_libcosim_runs_our_fmus_under_a_tmpdir_pythonfmu_cannot_load_from(toy_fmus, tmp_path):
+    """libcosim unpacks the FMUs under TMPDIR; with non-ASCII letters, % or # there a
+    pythonfmu FMU crashed the process (SIGSEGV): run in a fresh interpreter so a crash is a
+    failure, not the end of the test session."""
+    folder = export_osp(toy_scenario(toy_fmus, tmp_path), tmp_path / "osp")
+    unsafe = tmp_path / "é%#x"
+    unsafe.mkdir()
+    code = (
+        "from groundsim.orchestrator.interop.osp import run_libcosim\n"
+        "from groundsim import exit_process\n"
+        f"r = run_libcosim({str(folder)!r})\n"
+        "print(r.status, len(r.timeseries), flush=True)\n"
+        "exit_process(0)\n"
+    )
+    env = {**os.environ, "TMPDIR": str(unsafe)}
+    run = subprocess.run(
+        [sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=300
+    )
+    assert run.returncode == 0, (run.returncode, run.stderr[-2000:])
+    assert run.stdout.split() == ["complete", "201"]
+    assert list(unsafe.iterdir()) == []

@@ -317,7 +317,7 @@ def test_a_latin1_sweep_file_is_one_line_naming_the_file_and_the_byte(tmp_path) 
     path = write_sweep(tmp_path, "")
     path.write_bytes(b'base = "rock.toml"\ntitle = "Sch\xe4rengrund"\n')  # Latin-1 a-umlaut
     err = _cli_error(tmp_path, path)
-    assert f"{path}: line 2, column 13 (byte offset 31): byte 0xe4 is not UTF-8" in err
+    assert f"{path}: line 2, column 13 (byte offset 31) in the value of title: byte 0xe4" in err
 
 
 def test_a_latin1_base_scenario_is_one_line_naming_the_base_file(tmp_path) -> None:

@@ -45,9 +45,13 @@ def _inverse3(a: Sequence[Sequence[float]]) -> tuple[float, ...]:
 class ShipModel:
     """6-DoF ship; see the module docstring. Constructed from a checked parameter dict."""
 
-    def __init__(self, parameters: dict[str, Any]) -> None:
+    def __init__(self, parameters: dict[str, Any], restoring: Any = None) -> None:
+        """``restoring``: an object with ``evaluate(down, roll, pitch) -> (PE, F_z, M_phi,
+        M_theta)`` whose loads are the exact gradient of PE (``restoring_table.RestoringTable``),
+        used instead of the linear restoring about the equilibrium (docs/theory.md §3.4, §9.10)."""
         p = dict(parameters)
         self.parameters = p
+        self.restoring = restoring
         self.coefficients: HydroCoefficients = derive_coefficients(p)
         c = self.coefficients
         m, xg, zg = c.mass, c.x_g, c.z_g
@@ -137,6 +141,8 @@ class ShipModel:
 
     @property
     def potential_energy(self) -> float:
+        if self.restoring is not None:
+            return self.restoring.evaluate(self._x[2], self._x[3], self._x[4])[0]
         c = self.coefficients
         d0, phi0, theta0 = self.equilibrium
         d, phi, theta = self._x[2] - d0, self._x[3] - phi0, self._x[4] - theta0
@@ -236,6 +242,7 @@ class ShipModel:
         ixx, iyy, izz, ixz = c.inertia_xx, c.inertia_yy, c.inertia_zz, c.inertia_xz
         c33, c35, c44, c55 = c.c33, c.c35, c.c44, c.c55
         dn0, phi0, theta0 = self.equilibrium
+        nonlinear = self.restoring.evaluate if self.restoring is not None else None
         d33, d44, d55 = c.d33, c.d44, c.d55
         y_v, y_r, n_v, n_r = c.y_v, c.y_r, c.n_v, c.n_r
         cf, length = c.cross_flow, c.length
@@ -274,10 +281,13 @@ class ShipModel:
             theta_dot = cph * q - sph * r
             psi_dot = qr / cth
             # restoring: g = J^T grad(PE), PE = 1/2 e C e^T, e = [d phi theta] - equilibrium
-            ed, ephi, eth = dn - dn0, phi - phi0, theta - theta0
-            fz = c33 * ed + c35 * eth
-            mphi = c44 * ephi
-            mth = c35 * ed + c55 * eth
+            if nonlinear is None:
+                ed, ephi, eth = dn - dn0, phi - phi0, theta - theta0
+                fz = c33 * ed + c35 * eth
+                mphi = c44 * ephi
+                mth = c35 * ed + c55 * eth
+            else:
+                _, fz, mphi, mth = nonlinear(dn, phi, theta)
             g1, g2, g3 = -sth * fz, cth * sph * fz, cth * cph * fz
             g4 = mphi
             g5 = mphi * sph * tth + mth * cph

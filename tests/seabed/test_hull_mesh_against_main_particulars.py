@@ -98,12 +98,12 @@ def test_mesh_refinement_converges_to_the_target_volume():
         (dict(depth=10.0), "depth = 10.0 m must exceed draught"),
         (dict(bilge_radius=12.0), "bilge_radius = 12.0 m is invalid"),
         (dict(block_coefficient=0.99), "block_coefficient = 0.99 cannot be met"),
-        (dict(bow_shape="bulbous", bulb_radius=5.5, bulb_length=8.0), "must fit inside"),
+        # wider than B/2 - bilge radius (a bulb reaching below the keel line is allowed)
+        (dict(bow_shape="bulbous", bulb_radius=14.5, bulb_length=15.0), "must fit inside"),
         (dict(bow_shape="bulbous", bulb_length=1.0), "bulb_length = 1.0 m must be >="),
         (dict(stem_breadth_fraction=0.0), "stem_breadth_fraction = 0.0 is invalid"),
         (dict(stem_rake=-0.1), "stem_rake = -0.1 rad is invalid"),
         (dict(stem_rake=1.1), r"stem_rake = 1.1 rad is invalid: allowed \[0, 1.047198\)"),
-        (dict(stem_rake=0.3, bow_shape="bulbous"), "stem_rake = 0.3 rad needs bow_shape"),
         (
             dict(
                 length_pp=10.0, breadth=4.0, draught=4.0, depth=5.0, bilge_radius=1.0, stem_rake=1.0

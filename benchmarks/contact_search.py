@@ -20,8 +20,8 @@ import time
 
 import numpy as np
 from groundsim.fmus.common.frames import rotation_body_to_earth
+from groundsim.fmus.common.hull_mesh import generate_hull
 from groundsim.fmus.seabed.contact_search import ContactGrid, brute_force_contact
-from groundsim.fmus.seabed.hull_mesh import generate_hull
 
 
 def make_queries(n: int, seed: int = 7) -> list[tuple[tuple[float, ...], tuple[float, ...]]]:

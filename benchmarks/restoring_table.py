@@ -25,7 +25,7 @@ import math
 import time
 
 import numpy as np
-from groundsim.fmus.seabed.hull_mesh import generate_hull
+from groundsim.fmus.common.hull_mesh import generate_hull
 from groundsim.fmus.ship_dynamics.hydrostatics import HullHydrostatics
 from groundsim.fmus.ship_dynamics.restoring_table import RestoringTable
 

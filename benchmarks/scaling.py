@@ -15,7 +15,7 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-from groundsim.fmus.seabed.hull_mesh import generate_hull
+from groundsim.fmus.common.hull_mesh import generate_hull
 from groundsim.orchestrator.run import run_scenario
 from groundsim.orchestrator.scenario import load_scenario
 

@@ -34,6 +34,7 @@ from pathlib import Path
 from typing import Any
 
 from groundsim.fmus import model_cards
+from groundsim.fmus.common.hull import HULL_GEOMETRY_PARAMETERS
 from groundsim.fmus.common.ports import missing_ports
 from groundsim.fmus.common.variables import ParameterError, Variable
 from groundsim.orchestrator.archives import ArchiveError
@@ -57,6 +58,9 @@ from groundsim.orchestrator.loading_condition import (
 from groundsim.orchestrator.ssd import InteropError, extract_fmus, is_ssp, read_ssd
 
 log = logging.getLogger("groundsim.scenario")
+
+#: the hull parameters ShipDynamics and the Seabed share (``_share_hull``)
+HULL_GEOMETRY_NAMES = tuple(v.name for v in HULL_GEOMETRY_PARAMETERS)
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -872,6 +876,8 @@ def _copy_shared(specs: list[FmuSpec], variables: dict[str, dict[str, Variable]]
             for name, var in params.items():
                 if var.causality != "parameter" or name in spec.parameters:
                     continue
+                if name in HULL_GEOMETRY_NAMES and name not in src.parameters:
+                    continue  # a hull key travels only when given (``_share_hull``)
                 other = src_vars.get(name)
                 if (
                     other is not None
@@ -1053,6 +1059,28 @@ def _loading_keys(ctx: _Context, data: Mapping[str, Any]) -> dict[str, Any]:
     return out
 
 
+def _share_hull(ctx: _Context, specs: list[FmuSpec]) -> None:
+    """One hull for the ship and the seabed: hull parameters given in [seabed] also go to our
+    ShipDynamics (its nonlinear restoring uses the hull; [ship] ones reach the Seabed by
+    ``_copy_shared``); the same key given in both with different values is an error."""
+    ship = next((s for s in specs if s.role == "ship"), None)
+    seabed = next((s for s in specs if s.role == "seabed"), None)
+    if ship is None or seabed is None or ship.fmu_path is not None or seabed.fmu_path is not None:
+        return
+    for name in HULL_GEOMETRY_NAMES:
+        if name not in seabed.parameters or name not in ship.complete:
+            continue
+        value = seabed.parameters[name]
+        if name in ship.parameters and ship.parameters[name] != value:
+            raise ctx.error(
+                f"{ship.section}.{name}",
+                ship.parameters[name],
+                f"the same value as {seabed.section}.{name} = {value!r}: one hull for both",
+            )
+        ship.parameters[name] = value
+        ship.complete[name] = value
+
+
 def _apply_loading(
     ctx: _Context, specs: list[FmuSpec], loading: Mapping[str, Any]
 ) -> dict[str, Any] | None:
@@ -1061,6 +1089,20 @@ def _apply_loading(
     ship = next((s for s in specs if s.role == "ship"), None)
     if ship is None:
         return None
+    if ship.complete.get("restoring") == "nonlinear":
+        if loading["hydrostatics"] != "hull":
+            raise ctx.error(
+                f"{ship.section}.restoring",
+                "nonlinear",
+                'only with ship.hydrostatics = "hull": the restoring is the hull\'s, so the '
+                "loading and the equilibrium must be too",
+            )
+        if loading.get("y_g", 0.0) != 0.0:
+            raise ctx.error(
+                f"{ship.section}.y_g",
+                loading["y_g"],
+                '0 with restoring = "nonlinear" (the model\'s mass distribution is symmetric)',
+            )
     if loading["hydrostatics"] != "hull":
         return scenario_record(ship.complete)
     if ship.fmu_path is not None or ship.model != ROLE_MODELS["ship"]:
@@ -1141,6 +1183,7 @@ def parse_scenario(data: Mapping[str, Any], path: Path | str | None = None) -> S
     _copy_shared(specs, variables)
     _check_system(ctx, data, specs)
     _check_roles(ctx, specs)
+    _share_hull(ctx, specs)
     hydrostatics = _apply_loading(ctx, specs, loading)
     for s in specs:  # the copied values are checked too (a copied value may be out of range)
         if s.fmu_path is None:

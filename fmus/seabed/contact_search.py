@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .hull_mesh import HullMesh
+from ..common.hull_mesh import HullMesh
 
 #: clearance reported when no hull panel lies on the vertical through the rock tip [m]
 #: (a finite reporting cap: FMU outputs must stay finite)

@@ -18,38 +18,19 @@ import math
 from collections import OrderedDict
 from collections.abc import Mapping
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from ..common.frames import point_velocity, rotation_body_to_earth
+from ..common.hull import build_hull_mesh, hull_key
+from ..common.hull_mesh import HullMesh
 from ..common.rock_geometry import Rock
 from ..common.variables import check_parameters
 from .contact_search import CLEARANCE_NO_HULL, ContactGrid
-from .hull_mesh import HullMesh, generate_hull, load_mesh
 from .parameters import VARIABLES
 from .soft_soil import SoftSeabed
 
-_HULL_KEYS = (
-    "hull_mesh_file",
-    "mesh_scale",
-    "length_pp",
-    "breadth",
-    "draught",
-    "block_coefficient",
-    "depth",
-    "bilge_radius",
-    "bow_shape",
-    "stern_shape",
-    "bulb_radius",
-    "bulb_length",
-    "bulb_centre_height",
-    "mesh_resolution",
-    "stem_breadth_fraction",
-    "stem_rake_angle",
-    "contact_block_size",
-)
 _CACHE: OrderedDict[tuple[Any, ...], _Hull] = OrderedDict()
 _CACHE_SIZE = 4
 _ZERO3 = (0.0, 0.0, 0.0)
@@ -117,49 +98,15 @@ def outputs_by_name(out: SeabedOutputs, soil_work: float) -> dict[str, float | b
 
 
 def build_hull(parameters: Mapping[str, Any]) -> _Hull:
-    """Hull mesh (loaded or generated) and its lazily built contact grid for checked
-    ``parameters``."""
-    key = tuple(
-        "nan" if isinstance(parameters[k], float) and math.isnan(parameters[k]) else parameters[k]
-        for k in _HULL_KEYS
-    )
-    path = str(parameters["hull_mesh_file"])
-    if path:
-        stat = Path(path).stat() if Path(path).is_file() else None
-        key += (None if stat is None else (stat.st_mtime_ns, stat.st_size),)
+    """Hull mesh (``fmus.common.hull.build_hull_mesh``) and its lazily built contact grid for
+    checked ``parameters``; the last few are kept (a sweep's cases share their hull)."""
+    block = float(parameters["contact_block_size"])
+    key = hull_key(parameters) + ("nan" if math.isnan(block) else block,)
     cached = _CACHE.get(key)
     if cached is not None:
         _CACHE.move_to_end(key)
         return cached
-    if path:
-        mesh = load_mesh(
-            path,
-            float(parameters["mesh_scale"]),
-            length_pp=float(parameters["length_pp"]),
-            breadth=float(parameters["breadth"]),
-            draught=float(parameters["draught"]),
-        )
-    else:
-        try:
-            mesh = generate_hull(
-                length_pp=float(parameters["length_pp"]),
-                breadth=float(parameters["breadth"]),
-                draught=float(parameters["draught"]),
-                block_coefficient=float(parameters["block_coefficient"]),
-                depth=float(parameters["depth"]),
-                bilge_radius=float(parameters["bilge_radius"]),
-                bow_shape=str(parameters["bow_shape"]),
-                stern_shape=str(parameters["stern_shape"]),
-                bulb_radius=float(parameters["bulb_radius"]),
-                bulb_length=float(parameters["bulb_length"]),
-                bulb_centre_height=float(parameters["bulb_centre_height"]),
-                resolution=float(parameters["mesh_resolution"]),
-                stem_breadth_fraction=float(parameters["stem_breadth_fraction"]),
-                stem_rake=float(parameters["stem_rake_angle"]),
-            )
-        except ValueError as error:
-            raise ValueError(f"hull generation from the parameters failed: {error}") from None
-    hull = _Hull(mesh, float(parameters["contact_block_size"]))
+    hull = _Hull(build_hull_mesh(parameters), block)
     _CACHE[key] = hull
     while len(_CACHE) > _CACHE_SIZE:
         _CACHE.popitem(last=False)

@@ -16,6 +16,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from ..common.hull import HULL_GEOMETRY_PARAMETERS
+from ..common.hull_mesh import hull_mesh_bytes, hull_surface_area
 from ..common.ports import pose_inputs
 from ..common.rock_geometry import rock_parameters
 from ..common.variables import (
@@ -28,27 +30,10 @@ from ..common.variables import (
     real_output,
 )
 from .contact_search import BLOCK_EDGES_PER_PANEL, MAX_AUTO_BLOCKS
-from .hull_mesh import BOW_SHAPES, STERN_SHAPES, hull_mesh_bytes, hull_surface_area
 
 SEABED_TYPES = ("rock", "soft")
 
 HULL_PARAMETERS: tuple[Variable, ...] = (
-    parameter(
-        "hull_mesh_file",
-        "",
-        "1",
-        "Hull panel mesh file (STL or OBJ) in the body frame (origin amidships on the centreline "
-        "at the waterline, x fwd, y stbd, z down), metres times mesh_scale; absolute or relative "
-        "to the working directory; empty = generate the hull from the main particulars",
-    ),
-    parameter(
-        "mesh_scale",
-        1.0,
-        "1",
-        "Factor from the mesh file's length unit to metres (0.001 for a file in millimetres)",
-        minimum=0.0,
-        min_exclusive=True,
-    ),
     parameter(
         "length_pp",
         174.0,
@@ -84,92 +69,7 @@ HULL_PARAMETERS: tuple[Variable, ...] = (
         minimum=0.4,
         maximum=0.95,
     ),
-    parameter(
-        "depth",
-        17.0,
-        "m",
-        "Moulded depth D of the generated hull: deck at body z = -(D - T); must exceed T",
-        minimum=0.0,
-        min_exclusive=True,
-    ),
-    parameter(
-        "bilge_radius",
-        2.0,
-        "m",
-        "Bilge radius of the generated hull amidships (at most min(B/2, T))",
-        minimum=0.0,
-        min_exclusive=True,
-        maximum=SHIP_DRAUGHT_MAX,  # <= T <= the draught's maximum
-    ),
-    parameter(
-        "stem_breadth_fraction",
-        0.02,
-        "1",
-        "Breadth of the generated hull's flat stem plate at the FP as a fraction of B (a plate "
-        "keeps the stem panels non-degenerate; on soft soil it ploughs head-on)",
-        minimum=0.0,
-        maximum=0.5,
-        min_exclusive=True,
-    ),
-    parameter(
-        "stem_rake_angle",
-        0.0,
-        "rad",
-        "Rake of the generated V-bow's stem from the vertical: a straight stem line from the FP "
-        "at the waterline to the keel T tan(rake) aft of it, the fore-body sections forward of "
-        "that point compressed vertically onto it (0: vertical stem; bow_shape 'v_bow' only)",
-        minimum=0.0,
-        maximum=1.0471975511965976,
-        max_exclusive=True,
-    ),
-    parameter(
-        "bow_shape",
-        "v_bow",
-        "1",
-        "Bow of the generated hull: 'v_bow' (flat bottom with plane sides, Pedersen 1994 "
-        "Fig. 2) or 'bulbous' (half-sphere on a cylinder forward of the FP)",
-        choices=BOW_SHAPES,
-    ),
-    parameter(
-        "stern_shape",
-        "transom",
-        "1",
-        "Stern of the generated hull: 'transom' (flat transom, 60 % of B) or 'pointed'",
-        choices=STERN_SHAPES,
-    ),
-    parameter(
-        "bulb_radius",
-        2.5,
-        "m",
-        "Radius of the bulb cylinder and its half-sphere nose (bow_shape = 'bulbous'; less "
-        "than B/2 - bilge_radius)",
-        minimum=0.0,
-        min_exclusive=True,
-        maximum=0.5 * SHIP_BREADTH_MAX,  # < B/2 <= half the breadth's maximum
-    ),
-    parameter(
-        "bulb_length",
-        5.0,
-        "m",
-        "Distance from the FP to the bulb nose (>= bulb_radius; bow_shape = 'bulbous')",
-        minimum=0.0,
-        min_exclusive=True,
-    ),
-    parameter(
-        "bulb_centre_height",
-        5.0,
-        "m",
-        "Height of the bulb axis above the keel (bow_shape = 'bulbous')",
-        minimum=0.0,
-        min_exclusive=True,
-    ),
-    parameter(
-        "mesh_resolution",
-        2.0,
-        "m",
-        "Target panel size of the generated hull",
-        minimum=0.01,
-    ),
+    *HULL_GEOMETRY_PARAMETERS,
     parameter(
         "contact_block_size",
         math.nan,

@@ -377,7 +377,7 @@ def shape_factor(contact_width: float, contact_length: float) -> float:
 
 
 class PanelMesh(Protocol):
-    """What the soil model needs of a hull mesh (``fmus.seabed.hull_mesh.HullMesh`` has it)."""
+    """What the soil model needs of a hull mesh (``fmus.common.hull_mesh.HullMesh`` has it)."""
 
     vertices: np.ndarray
     triangles: np.ndarray

@@ -3,7 +3,7 @@
 Works on plain arrays ``vertices (n, 3)`` and ``triangles (m, 3)`` of any closed, consistently
 wound mesh with outward normals in the body frame (docs/ports.md §1: origin amidships on the
 centreline at the design waterline, x forward, y starboard, z down); a
-``fmus.seabed.hull_mesh.HullMesh`` has both attributes.
+``fmus.common.hull_mesh.HullMesh`` has both attributes.
 
 A pose is (heave, heel, trim) = (down of the body origin [m], roll phi [rad], pitch theta
 [rad]), the ShipDynamics state components ``down``, ``roll``, ``pitch``; yaw, north and east

@@ -17,7 +17,7 @@ symmetry): longitudinal (u, w, q) and lateral (v, p, r); their inverses are prec
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -51,6 +51,8 @@ class ShipModel:
         used instead of the linear restoring about the equilibrium (docs/theory.md §3.4, §9.10)."""
         p = dict(parameters)
         self.parameters = p
+        if restoring is None and p.get("restoring", "linear") == "nonlinear":
+            restoring = nonlinear_restoring(p)
         self.restoring = restoring
         self.coefficients: HydroCoefficients = derive_coefficients(p)
         c = self.coefficients
@@ -358,6 +360,26 @@ class ShipModel:
             ]
 
         return rates
+
+
+def nonlinear_restoring(parameters: Mapping[str, Any]) -> Any:
+    """The restoring table (docs/theory.md §9.10) of the hull the parameters describe
+    (``fmus.common.hull``), for this mass, G (x_g, 0, z_g) and equilibrium pose."""
+    from ..common.constants import GRAVITY
+    from ..common.hull import build_hull_mesh
+    from .hydrostatics import HullHydrostatics
+    from .restoring_table import RestoringTable
+
+    p = parameters
+    mesh = build_hull_mesh(p)
+    return RestoringTable.build(
+        HullHydrostatics(mesh.vertices, mesh.triangles),
+        float(p["mass"]),
+        (float(p["x_g"]), 0.0, float(p["z_g"])),
+        (float(p["equilibrium_down"]), float(p["equilibrium_roll"]), float(p["equilibrium_pitch"])),
+        rho=float(p["water_density"]),
+        g=GRAVITY,
+    )
 
 
 def _quadratic(mat: tuple, a: float, b: float, c: float) -> float:

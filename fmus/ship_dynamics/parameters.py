@@ -15,6 +15,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from ..common.constants import SEAWATER_DENSITY
+from ..common.hull import HULL_GEOMETRY_PARAMETERS
 from ..common.ports import pose_outputs
 from ..common.variables import (
     SHIP_BREADTH_MAX,
@@ -27,6 +28,9 @@ from ..common.variables import (
 )
 
 NAN = math.nan
+
+#: the restoring models (``restoring``)
+RESTORING_MODELS = ("linear", "nonlinear")
 
 #: upper end of the water_density range [kg/m3]
 WATER_DENSITY_MAX = 2000.0
@@ -148,6 +152,17 @@ PARAMETERS: tuple[Variable, ...] = (
         minimum=-1.0,
         maximum=1.0,
     ),
+    parameter(
+        "restoring",
+        "linear",
+        "1",
+        "hydrostatic restoring: 'linear' about the equilibrium (from the coefficients above) "
+        "or 'nonlinear' (the exact potential of weight and buoyancy on the hull built from the "
+        "hull parameters, tabulated about the equilibrium; docs/theory.md section 9.10)",
+        choices=RESTORING_MODELS,
+    ),
+    # the hull, for restoring = 'nonlinear' (the same parameters as the Seabed's)
+    *HULL_GEOMETRY_PARAMETERS,
     _auto(
         "radius_of_gyration_roll",
         "m",

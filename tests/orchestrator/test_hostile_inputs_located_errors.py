@@ -13,8 +13,8 @@ from xml.etree import ElementTree as ET
 
 import pytest
 import tomllib
+from groundsim.fmus.common.hull_mesh import generate_hull
 from groundsim.fmus.common.variables import check_parameters
-from groundsim.fmus.seabed.hull_mesh import generate_hull
 from groundsim.fmus.seabed.model import SeabedModel
 from groundsim.fmus.seabed.parameters import VARIABLES as SEABED_VARIABLES
 from groundsim.fmus.seabed.parameters import estimated_mesh_bytes

@@ -156,3 +156,26 @@ def test_without_hull_hydrostatics_the_typed_values_are_recorded_unchanged(box_f
     assert sc.hydrostatics["source"] == "scenario"
     assert sc.hydrostatics["gm_transverse"] == 1.7 == sc.ship["gm_transverse"]
     assert sc.ship["equilibrium_pitch"] == 0.0 and sc.ship["x_f"] == 0.0  # the defaults
+
+
+def test_nonlinear_restoring_in_the_fmu_keeps_the_trimmed_box_at_rest(box_file) -> None:
+    """The ShipDynamics FMU builds its restoring table from the hull parameters given in
+    [seabed] (shared with the ship): a ship started in its trimmed equilibrium stays there,
+    through FMI as in the direct mode."""
+    sc = parse_scenario(_scenario(box_file, trim=0.8, restoring="nonlinear"))
+    assert sc.ship["hull_mesh_file"] == str(box_file)
+    theta = math.atan(0.8 / L)
+    for direct in (False, True):
+        result = run_scenario(sc, direct=direct)
+        assert result.complete, result.error
+        pitch = result.timeseries["ShipDynamics.pitch"]
+        assert np.abs(pitch - theta).max() < 1e-6 * theta, direct
+
+
+def test_nonlinear_restoring_needs_the_hull_hydrostatics(box_file) -> None:
+    with pytest.raises(ScenarioError, match=r"ship.restoring = 'nonlinear' is invalid: only with"):
+        parse_scenario(
+            _scenario(
+                box_file, hydrostatics="scenario", restoring="nonlinear", mass=RHO * L * B * T
+            )
+        )

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import pytest
-from groundsim.fmus.seabed.hull_mesh import HullMesh, generate_hull
+from groundsim.fmus.common.hull_mesh import HullMesh, generate_hull
 from support.box_hull import BOX_B, BOX_D, BOX_L, BOX_T, box_mesh  # noqa: F401
 
 

@@ -5,9 +5,9 @@ benchmark benchmarks/contact_search.py times the same)."""
 
 from __future__ import annotations
 
+from groundsim.fmus.common.hull_mesh import generate_hull
 from groundsim.fmus.seabed import contact_search
 from groundsim.fmus.seabed.contact_search import ContactGrid
-from groundsim.fmus.seabed.hull_mesh import generate_hull
 
 from benchmarks.contact_search import make_queries
 

@@ -7,13 +7,13 @@ import math
 
 import numpy as np
 import pytest
+from groundsim.fmus.common.hull_mesh import generate_hull
 from groundsim.fmus.seabed.contact_search import (
     CLEARANCE_NO_HULL,
     ContactGrid,
     brute_force_contact,
     brute_force_ray,
 )
-from groundsim.fmus.seabed.hull_mesh import generate_hull
 from groundsim.fmus.seabed.model import SeabedModel
 from hypothesis import given, settings
 from hypothesis import strategies as st

@@ -32,7 +32,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import trimesh
-from groundsim.fmus.seabed.hull_mesh import generate_hull
+from groundsim.fmus.common.hull_mesh import generate_hull
 from groundsim.fmus.ship_dynamics.hydrostatics import hydrostatics
 
 TOL = 1e-6
@@ -471,7 +471,7 @@ def test_generating_a_hull_imports_no_scipy_optimize():
     import (0.3 s). Run in a fresh interpreter, so other tests' imports do not count."""
     code = (
         "import sys\n"
-        "from groundsim.fmus.seabed.hull_mesh import generate_hull\n"
+        "from groundsim.fmus.common.hull_mesh import generate_hull\n"
         "generate_hull(resolution=8.0)\n"
         "generate_hull(resolution=8.0, lcb=-1.0, waterplane_coefficient=0.86)\n"
         "print('scipy.optimize' in sys.modules)\n"

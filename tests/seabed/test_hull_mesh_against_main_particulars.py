@@ -13,7 +13,7 @@ import math
 import numpy as np
 import pytest
 import trimesh
-from groundsim.fmus.seabed.hull_mesh import HullMesh, MeshFileError, generate_hull, load_mesh
+from groundsim.fmus.common.hull_mesh import HullMesh, MeshFileError, generate_hull, load_mesh
 from groundsim.fmus.seabed.model import SeabedModel
 
 

@@ -29,8 +29,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import trimesh
-from groundsim.fmus.seabed.hull_mesh import MeshFileError
-from groundsim.fmus.seabed.hull_offsets import OffsetsTableError, load_offsets, read_offsets
+from groundsim.fmus.common.hull_mesh import MeshFileError
+from groundsim.fmus.common.hull_offsets import OffsetsTableError, load_offsets, read_offsets
 from groundsim.fmus.ship_dynamics.hydrostatics import hydrostatics
 from hypothesis import given, settings
 from hypothesis import strategies as st

@@ -72,7 +72,7 @@ def test_break_must_lie_above_toe():
 
 
 def test_soil_parameters_checked_with_located_message():
-    from groundsim.fmus.seabed.hull_mesh import generate_hull
+    from groundsim.fmus.common.hull_mesh import generate_hull
 
     mesh = generate_hull(20.0, 4.0, 1.5, 0.7, 3.0, 0.3, resolution=1.0)
     with pytest.raises(ParameterError, match=r"soil_void_ratio.*= 5.0.*allowed \[0.3, 1.5\]"):

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 import trimesh
 from groundsim.fmus.common.frames import rotation_body_to_earth
-from groundsim.fmus.seabed.hull_mesh import HullMesh
+from groundsim.fmus.common.hull_mesh import HullMesh
 from groundsim.fmus.seabed.soft_soil import (
     SoftSeabed,
     rankine_passive_coefficient,

@@ -24,7 +24,7 @@ from groundsim.fmus.common.constants import (
     GRAVITY,
 )
 from groundsim.fmus.common.frames import rotation_body_to_earth
-from groundsim.fmus.seabed.hull_mesh import generate_hull
+from groundsim.fmus.common.hull_mesh import generate_hull
 from groundsim.fmus.seabed.soft_soil import SoftSeabed, engelund_permeability
 from scipy.optimize import brentq, fsolve
 

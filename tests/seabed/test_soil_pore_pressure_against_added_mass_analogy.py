@@ -18,7 +18,7 @@ import pytest
 import trimesh
 from groundsim.fmus.common.constants import ATMOSPHERIC_PRESSURE, GRAVITY, WATER_VAPOUR_PRESSURE
 from groundsim.fmus.common.frames import rotation_body_to_earth
-from groundsim.fmus.seabed.hull_mesh import HullMesh
+from groundsim.fmus.common.hull_mesh import HullMesh
 from groundsim.fmus.seabed.soft_soil import SoftSeabed
 
 DIAMETER = 2.0

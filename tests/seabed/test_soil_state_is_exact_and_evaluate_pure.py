@@ -9,7 +9,7 @@ import json
 import numpy as np
 import pytest
 from groundsim.fmus.common.frames import rotation_body_to_earth
-from groundsim.fmus.seabed.hull_mesh import generate_hull
+from groundsim.fmus.common.hull_mesh import generate_hull
 from groundsim.fmus.seabed.soft_soil import SoftSeabed
 
 PARAMS = {

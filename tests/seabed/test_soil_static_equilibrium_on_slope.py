@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 from groundsim.fmus.common.constants import GRAVITY, SEAWATER_DENSITY
 from groundsim.fmus.common.frames import rotation_body_to_earth
-from groundsim.fmus.seabed.hull_mesh import generate_hull
+from groundsim.fmus.common.hull_mesh import generate_hull
 from groundsim.fmus.seabed.soft_soil import SoftSeabed
 from scipy.optimize import fsolve
 

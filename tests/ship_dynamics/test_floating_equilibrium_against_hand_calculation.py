@@ -21,7 +21,7 @@ import math
 import numpy as np
 import pytest
 from groundsim.fmus.common.constants import SEAWATER_DENSITY
-from groundsim.fmus.seabed.hull_mesh import generate_hull
+from groundsim.fmus.common.hull_mesh import generate_hull
 from groundsim.fmus.ship_dynamics.hydrostatics import (
     floating_equilibrium,
     loading_for_draughts,

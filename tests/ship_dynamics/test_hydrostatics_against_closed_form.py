@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import trimesh
-from groundsim.fmus.seabed.hull_mesh import HullMesh, generate_hull
+from groundsim.fmus.common.hull_mesh import HullMesh, generate_hull
 from groundsim.fmus.ship_dynamics.hydrostatics import (
     HullHydrostatics,
     clip_below_waterplane,

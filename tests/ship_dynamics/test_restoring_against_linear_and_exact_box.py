@@ -21,8 +21,8 @@ import math
 import numpy as np
 import pytest
 from groundsim.fmus.common.constants import GRAVITY, SEAWATER_DENSITY
+from groundsim.fmus.common.hull_mesh import generate_hull
 from groundsim.fmus.common.variables import check_parameters
-from groundsim.fmus.seabed.hull_mesh import generate_hull
 from groundsim.fmus.ship_dynamics.hydrostatics import (
     HullHydrostatics,
     hydrostatic_stiffness,

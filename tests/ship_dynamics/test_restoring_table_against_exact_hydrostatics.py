@@ -19,7 +19,7 @@ from bisect import bisect_right
 import numpy as np
 import pytest
 from groundsim.fmus.common.constants import GRAVITY, SEAWATER_DENSITY
-from groundsim.fmus.seabed.hull_mesh import generate_hull
+from groundsim.fmus.common.hull_mesh import generate_hull
 from groundsim.fmus.ship_dynamics.hydrostatics import HullHydrostatics
 from groundsim.fmus.ship_dynamics.restoring_table import (
     DOWN_RANGE_DRAUGHTS,

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import trimesh
-from groundsim.fmus.seabed.hull_mesh import HullMesh
+from groundsim.fmus.common.hull_mesh import HullMesh
 
 BOX_L, BOX_B, BOX_T, BOX_D = 40.0, 12.0, 5.0, 8.0
 

@@ -14,7 +14,7 @@ never become flat triangles in the centre plane.
 from __future__ import annotations
 
 import numpy as np
-from groundsim.fmus.seabed.hull_mesh import HullMesh
+from groundsim.fmus.common.hull_mesh import HullMesh
 
 
 def wigley_half_breadth(

@@ -30,7 +30,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from ..common.roots import brent_root
+from .roots import brent_root
 
 BOW_SHAPES = ("v_bow", "bulbous")
 STERN_SHAPES = ("transom", "pointed")

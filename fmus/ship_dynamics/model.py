@@ -17,6 +17,7 @@ symmetry): longitudinal (u, w, q) and lateral (v, p, r); their inverses are prec
 from __future__ import annotations
 
 import math
+from collections import OrderedDict
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
@@ -362,24 +363,45 @@ class ShipModel:
         return rates
 
 
+#: restoring tables built in this process, by hull and loading (``nonlinear_restoring``)
+_TABLES: OrderedDict[tuple[Any, ...], Any] = OrderedDict()
+#: tables kept: a sweep varies the loading of a few hulls at most; each is ~0.3 MB
+_TABLES_KEPT = 8
+
+
 def nonlinear_restoring(parameters: Mapping[str, Any]) -> Any:
     """The restoring table (docs/theory.md §9.10) of the hull the parameters describe
-    (``fmus.common.hull``), for this mass, G (x_g, 0, z_g) and equilibrium pose."""
+    (``fmus.common.hull``), for this mass, G (x_g, 0, z_g) and equilibrium pose.
+
+    Kept per process by hull and loading: the table is a pure function of them, and building
+    it (0.4 s on a 10,000-panel hull) would otherwise be paid again at every reset of a sweep
+    or every repeated run of one scenario."""
     from ..common.constants import GRAVITY
-    from ..common.hull import build_hull_mesh
+    from ..common.hull import build_hull_mesh, hull_key
     from .hydrostatics import HullHydrostatics
     from .restoring_table import RestoringTable
 
     p = parameters
+    loading = ("mass", "x_g", "z_g", "water_density")
+    pose = ("equilibrium_down", "equilibrium_roll", "equilibrium_pitch")
+    key = hull_key(p) + tuple(float(p[k]) for k in loading + pose)
+    table = _TABLES.get(key)
+    if table is not None:
+        _TABLES.move_to_end(key)
+        return table
     mesh = build_hull_mesh(p)
-    return RestoringTable.build(
+    table = RestoringTable.build(
         HullHydrostatics(mesh.vertices, mesh.triangles),
         float(p["mass"]),
         (float(p["x_g"]), 0.0, float(p["z_g"])),
-        (float(p["equilibrium_down"]), float(p["equilibrium_roll"]), float(p["equilibrium_pitch"])),
+        tuple(float(p[k]) for k in pose),
         rho=float(p["water_density"]),
         g=GRAVITY,
     )
+    _TABLES[key] = table
+    while len(_TABLES) > _TABLES_KEPT:
+        _TABLES.popitem(last=False)
+    return table
 
 
 def _quadratic(mat: tuple, a: float, b: float, c: float) -> float:

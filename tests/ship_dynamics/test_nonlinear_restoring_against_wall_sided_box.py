@@ -11,11 +11,12 @@ import math
 
 import numpy as np
 import pytest
+import trimesh
 from groundsim.fmus.common.constants import GRAVITY, SEAWATER_DENSITY
 from groundsim.fmus.common.roots import brent_root
 from groundsim.fmus.common.variables import check_parameters
 from groundsim.fmus.ship_dynamics.hydrostatics import HullHydrostatics
-from groundsim.fmus.ship_dynamics.model import ShipModel
+from groundsim.fmus.ship_dynamics.model import ShipModel, nonlinear_restoring
 from groundsim.fmus.ship_dynamics.parameters import VARIABLES
 from groundsim.fmus.ship_dynamics.restoring_table import RestoringTable
 from support.box_hull import BOX_B, BOX_L, BOX_T, box_mesh
@@ -111,3 +112,15 @@ def test_the_energy_balance_stays_closed_at_large_amplitude(table) -> None:
     out = model.outputs()
     balance = out["kinetic_energy"] + out["potential_energy"] + out["hydrodynamic_dissipation"]
     assert abs(balance - e0) <= 1e-6 * e0
+
+
+def test_a_process_builds_the_table_of_one_hull_and_loading_once(tmp_path) -> None:
+    """Sweeps and repeated runs reset the FMU, which rebuilds the model: the table, a pure
+    function of hull and loading, is kept per process; another loading gets its own."""
+    path = tmp_path / "box.stl"
+    trimesh.Trimesh(box_mesh(2).vertices, box_mesh(2).triangles).export(path)
+    p = _model(None, hull_mesh_file=str(path)).parameters
+    first, again = nonlinear_restoring(p), nonlinear_restoring(dict(p))
+    other = nonlinear_restoring({**p, "z_g": Z_G + 0.5})
+    assert first is again and other is not first
+    assert other.g_centre[2] == Z_G + 0.5

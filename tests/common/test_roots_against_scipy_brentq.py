@@ -1,6 +1,7 @@
-"""``fmus.common.roots.brent_root`` against scipy's ``brentq`` (the same algorithm): the same
-root to the requested tolerance on smooth, flat, kinked and steep functions, a comparable
-number of evaluations, and a clear error when there is no bracket."""
+"""``fmus.common.roots.brent_root`` against scipy's ``brentq``, whose variant of Brent's method
+it follows step for step: the same root to the bit and the same number of evaluations on
+smooth, flat, kinked and steep functions at two tolerances, and a clear error when there is no
+bracket or the function is not finite."""
 
 from __future__ import annotations
 
@@ -20,8 +21,9 @@ CASES = [
 ]
 
 
+@pytest.mark.parametrize("xtol", [1e-6, 1e-10])
 @pytest.mark.parametrize(("name", "f", "a", "b"), CASES, ids=[c[0] for c in CASES])
-def test_the_root_and_its_cost_match_brentq(name, f, a, b) -> None:
+def test_the_root_and_its_cost_are_brentqs(name, f, a, b, xtol) -> None:
     calls = {"ours": 0, "scipy": 0}
 
     def counted(key):
@@ -31,11 +33,10 @@ def test_the_root_and_its_cost_match_brentq(name, f, a, b) -> None:
 
         return g
 
-    xtol = 1e-10
     ours = brent_root(counted("ours"), a, b, xtol=xtol)
     ref = brentq(counted("scipy"), a, b, xtol=xtol)
-    assert abs(ours - ref) <= 2.0 * xtol + 1e-14 * abs(ref), (ours, ref)
-    assert calls["ours"] <= calls["scipy"] + 2, calls
+    assert ours == ref, (ours, ref)  # bit for bit: hulls solved with either are identical
+    assert calls["ours"] == calls["scipy"], calls
 
 
 def test_a_bracket_without_a_sign_change_is_an_error() -> None:

@@ -14,9 +14,9 @@ axis and the lines |y|/a + (z - z_b)/c = 1 below it (c = bulb_height / 2).
 
 Bit identity: with the new arguments at their defaults the meshes equal, byte for byte, those
 of the generator at commit ``HEAD_COMMIT`` with its ``scipy.optimize.brentq`` replaced by
-``brent_root`` (the one change intended there). Checked live against that commit's source
-(git) and against stored hashes; the pure-brentq meshes of that commit differ from them by at
-most 1.4e-14 m (measured; asserted below 1e-12 m).
+``brent_root`` (the one change intended there), which are also its pure-brentq meshes
+(brent_root follows brentq step for step). Checked live against that commit's source (git) and
+against stored hashes.
 """
 
 from __future__ import annotations
@@ -367,7 +367,7 @@ REFERENCE = {
             bulb_centre_height=6.0,
             resolution=3.0,
         ),
-        "3a0b4b13db785798",
+        "3507caf113410b09",
     ),
     "model test of examples/soft_grounding_model_test.toml": (
         dict(
@@ -383,7 +383,7 @@ REFERENCE = {
             bulb_centre_height=0.06,
             resolution=0.0125,
         ),
-        "b08318bdc931d2e0",
+        "baa36a65874bebdd",
     ),
 }
 #: the same digest of the elementary functions the generator uses, on the recording platform:
@@ -454,8 +454,7 @@ LIVE = ["default r3", "bulbous pointed", "Pedersen raked 30 deg", "tanker, bulb 
 @pytest.mark.parametrize("name", LIVE)
 def test_defaults_equal_the_original_generator_run_here(name):
     """Against the original source run on this machine: identical with its root finder
-    swapped, and within 1e-12 m of its brentq meshes (brent_root's last iterate may differ
-    from brentq's in the last bits: 1.4e-14 m measured on the tanker, 0 on the others)."""
+    swapped, and identical to its brentq meshes (brent_root follows brentq step for step)."""
     kwargs = REFERENCE[name][0]
     mesh = generate_hull(**kwargs)
     swapped = generator_at(HEAD_COMMIT, brent=True).generate_hull(**kwargs)
@@ -463,7 +462,7 @@ def test_defaults_equal_the_original_generator_run_here(name):
     assert mesh.vertices.tobytes() == swapped.vertices.tobytes()
     original = generator_at(HEAD_COMMIT, brent=False).generate_hull(**kwargs)
     assert np.array_equal(mesh.triangles, original.triangles)
-    assert np.max(np.abs(mesh.vertices - original.vertices)) <= 1e-12
+    assert mesh.vertices.tobytes() == original.vertices.tobytes()
 
 
 def test_generating_a_hull_imports_no_scipy_optimize():

@@ -37,6 +37,7 @@ import numpy as np
 
 from ..common.constants import GRAVITY, SEAWATER_DENSITY
 from ..common.frames import rotation_body_to_earth
+from ..common.roots import brent_root
 
 #: largest heel the equilibrium search accepts [rad]: the range of ShipDynamics'
 #: ``initial_roll`` ("short of capsize", fmus/ship_dynamics/parameters.py)
@@ -764,7 +765,6 @@ def _solve_heave(
     """Heave at which rho V = mass for fixed heel and trim: V rises monotonically with heave
     from 0 (lowest point at the surface) to the enclosed volume (highest point at the
     surface), so Brent's method on that bracket cannot fail."""
-    from scipy.optimize import brentq
 
     rotation = rotation_body_to_earth(heel, trim, 0.0)
     z = hull.vertices @ rotation[2]
@@ -776,7 +776,7 @@ def _solve_heave(
         )
         return rho * float(moments[0]) - mass
 
-    return float(brentq(excess, lo, hi, xtol=1e-14 * (hi - lo), rtol=4.0 * np.finfo(float).eps))
+    return brent_root(excess, lo, hi, xtol=1e-14 * (hi - lo))
 
 
 def draughts_at_perpendiculars(

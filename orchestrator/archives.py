@@ -16,11 +16,12 @@ The limits are environment settings (docs/reliability.md section 2):
 
 from __future__ import annotations
 
-import os
 import shutil
 import stat
 import zipfile
 from pathlib import Path, PurePosixPath
+
+from groundsim.orchestrator.limits import environment_limit
 
 DEFAULT_MAX_ARCHIVE_BYTES = 1 << 30
 DEFAULT_MAX_COMPRESSION_RATIO = 200.0
@@ -33,25 +34,16 @@ class ArchiveError(ValueError):
     """An archive that cannot be opened safely; the message names it and says why."""
 
 
-def _limit(name: str, default: float) -> float:
-    text = os.environ.get(name)
-    if text is None or not text.strip():
-        return default
-    try:
-        value = float(text)
-    except ValueError:
-        raise ArchiveError(f"environment {name} = {text!r} is invalid: a positive number") from None
-    if not value > 0:
-        raise ArchiveError(f"environment {name} = {text!r} is invalid: a positive number")
-    return value
-
-
 def max_archive_bytes() -> int:
-    return int(_limit("GROUNDSIM_MAX_ARCHIVE_BYTES", DEFAULT_MAX_ARCHIVE_BYTES))
+    return int(
+        environment_limit("GROUNDSIM_MAX_ARCHIVE_BYTES", DEFAULT_MAX_ARCHIVE_BYTES, ArchiveError)
+    )
 
 
 def max_compression_ratio() -> float:
-    return _limit("GROUNDSIM_MAX_COMPRESSION_RATIO", DEFAULT_MAX_COMPRESSION_RATIO)
+    return environment_limit(
+        "GROUNDSIM_MAX_COMPRESSION_RATIO", DEFAULT_MAX_COMPRESSION_RATIO, ArchiveError
+    )
 
 
 def check_member_name(name: str, where: str) -> PurePosixPath:

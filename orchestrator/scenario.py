@@ -24,7 +24,6 @@ from __future__ import annotations
 import copy
 import logging
 import math
-import os
 import re
 import sys
 import zipfile
@@ -47,6 +46,7 @@ from groundsim.orchestrator.coupling.connections import (
 )
 from groundsim.orchestrator.coupling.master import load_fmu_file
 from groundsim.orchestrator.coupling.time_grid import steps_per_output, whole_steps
+from groundsim.orchestrator.limits import environment_limit
 from groundsim.orchestrator.loading_condition import (
     LOADING_KEYS,
     LoadingError,
@@ -447,16 +447,9 @@ def _steps_allowed(h: float) -> str:
 def resource_limit(name: str, default: int) -> int:
     """A byte limit from the environment variable ``name`` (docs/reliability.md section 2), or
     ``default`` when it is unset; a value that is not a positive number is itself an error."""
-    text = os.environ.get(name)
-    if text is None or not text.strip():
-        return default
-    try:
-        value = float(text)
-    except ValueError:
-        value = math.nan
-    if not (math.isfinite(value) and value > 0):
-        raise ScenarioError(f"environment {name} = {text!r} is invalid: a positive number of bytes")
-    return int(value)
+    return int(
+        environment_limit(name, default, ScenarioError, allowed="a positive number of bytes")
+    )
 
 
 def _bytes_text(n: float) -> str:

@@ -46,7 +46,6 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import os
 import sys
 import warnings
 from collections.abc import Mapping, Sequence
@@ -55,6 +54,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from groundsim.orchestrator.limits import environment_limit
 from groundsim.orchestrator.scenario import (
     Scenario,
     ScenarioError,
@@ -113,19 +113,15 @@ class _Context:
 
 def max_sweep_cases() -> int:
     """The most cases one sweep may have: ``GROUNDSIM_MAX_SWEEP_CASES`` (default 1 000 000)."""
-    text = os.environ.get(MAX_CASES_ENV)
-    if text is None or not text.strip():
-        return DEFAULT_MAX_SWEEP_CASES
-    try:
-        value = float(text)
-    except ValueError:
-        value = math.nan
-    if not (math.isfinite(value) and value >= 1 and value == int(value)):
-        raise SweepError(
-            f"environment {MAX_CASES_ENV} = {text!r} is invalid; allowed: a whole number >= 1 "
-            "(the most cases one sweep may have)"
+    return int(
+        environment_limit(
+            MAX_CASES_ENV,
+            DEFAULT_MAX_SWEEP_CASES,
+            SweepError,
+            whole=True,
+            allowed="a whole number >= 1 (the most cases one sweep may have)",
         )
-    return int(value)
+    )
 
 
 def design_bytes(n_cases: int, n_keys: int) -> int:

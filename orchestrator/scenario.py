@@ -241,19 +241,25 @@ def load_scenario(path: Path | str) -> Scenario:
                 raise ScenarioError(text) from None
             raise ScenarioError(f"{p}: cannot read the SSP system: {text}") from None
         return parse_scenario(data, p)
+    return parse_scenario(read_toml(p, "scenario file", ScenarioError), p.resolve())
+
+
+def read_toml(path: Path, what: str, error: type[Exception]) -> dict[str, Any]:
+    """A TOML file's data (scenario or sweep file); an unreadable file, bytes that are not UTF-8
+    (a file saved as Latin-1, say) or bad TOML raise one ``error`` naming the file and the
+    place."""
     try:
-        raw = p.read_bytes()
-    except OSError as error:
-        raise ScenarioError(f"{p}: cannot read the scenario file: {error.strerror}") from None
+        raw = path.read_bytes()
+    except OSError as exc:
+        raise error(f"{path}: cannot read the {what}: {exc.strerror or exc}") from None
     try:
         text = raw.decode("utf-8")
-    except UnicodeDecodeError as error:
-        raise ScenarioError(not_utf8_message(p, raw, error)) from None
+    except UnicodeDecodeError as exc:
+        raise error(not_utf8_message(path, raw, exc)) from None
     try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as error:
-        raise ScenarioError(f"{p}: not valid TOML: {error}") from None
-    return parse_scenario(data, p.resolve())
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise error(f"{path}: not valid TOML: {exc}") from None
 
 
 def not_utf8_message(path: Path, raw: bytes, error: UnicodeDecodeError) -> str:

@@ -46,7 +46,6 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import sys
 import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -58,15 +57,10 @@ from groundsim.orchestrator.limits import environment_limit
 from groundsim.orchestrator.scenario import (
     Scenario,
     ScenarioError,
-    not_utf8_message,
     parse_scenario,
+    read_toml,
     set_key_path,
 )
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - Python 3.10
-    import tomli as tomllib
 
 SAMPLING_PLANS = ("random", "latin-hypercube", "sobol")
 DISTRIBUTIONS = {
@@ -468,24 +462,7 @@ def load_sweep(path: Path | str, *, check_keys: bool = True) -> Sweep:
     p = Path(path)
     if not p.is_file():
         raise SweepError(f"{p}: sweep file not found")
-    return parse_sweep(_read_toml(p, "sweep file"), p.resolve(), check_keys=check_keys)
-
-
-def _read_toml(path: Path, what: str) -> dict[str, Any]:
-    """A TOML file's data; an unreadable file, bytes that are not UTF-8 (a file saved as
-    Latin-1, say) or bad TOML are one ``SweepError`` naming the file and the place."""
-    try:
-        raw = path.read_bytes()
-    except OSError as error:
-        raise SweepError(f"{path}: cannot read the {what}: {error.strerror or error}") from None
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as error:
-        raise SweepError(not_utf8_message(path, raw, error)) from None
-    try:
-        return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as error:
-        raise SweepError(f"{path}: not valid TOML: {error}") from None
+    return parse_sweep(read_toml(p, "sweep file", SweepError), p.resolve(), check_keys=check_keys)
 
 
 def parse_sweep(
@@ -509,7 +486,7 @@ def parse_sweep(
     base_path = base_path.resolve()
     if not base_path.is_file():
         raise ctx.error("base", base, f"an existing scenario file ({base_path} does not exist)")
-    base_data = _read_toml(base_path, "base scenario")
+    base_data = read_toml(base_path, "base scenario", SweepError)
     title = data.get("title", path.stem if path else "sweep")
     if not isinstance(title, str):
         raise ctx.error("title", title, "a string")

@@ -19,6 +19,7 @@ import platform
 import time
 from pathlib import Path
 
+from cosim import best_of  # the benchmarks' folder is sys.path[0] when run as a script
 from groundsim.fmus.common.hull import build_hull_mesh
 from groundsim.fmus.ship_dynamics.model import nonlinear_restoring
 
@@ -36,15 +37,6 @@ HULL_LOADED = {
     "ship.x_g": None,
 }
 KEYS = ("stopping_distance", "max_penetration", "damage_length", "final_heel", "max_bow_rise")
-
-
-def best_of(n: int, fn) -> tuple[float, object]:
-    best, result = float("inf"), None
-    for _ in range(n):
-        t0 = time.perf_counter()
-        result = fn()
-        best = min(best, time.perf_counter() - t0)
-    return best, result
 
 
 def main(argv: list[str] | None = None) -> int:

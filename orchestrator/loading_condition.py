@@ -25,7 +25,6 @@ stiffness onto the model's parameters is docs/theory.md section 9.9.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from typing import Any
 
@@ -213,11 +212,3 @@ def check_source(value: Any) -> str | None:
     if isinstance(value, str) and value in SOURCES:
         return None
     return "one of " + ", ".join(f'"{s}"' for s in SOURCES)
-
-
-def finite_number(value: Any) -> bool:
-    return (
-        isinstance(value, (int, float))
-        and not isinstance(value, bool)
-        and math.isfinite(float(value))
-    )

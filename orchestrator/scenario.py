@@ -51,7 +51,6 @@ from groundsim.orchestrator.loading_condition import (
     LOADING_KEYS,
     LoadingError,
     check_source,
-    finite_number,
     hull_loading,
     scenario_record,
 )
@@ -1052,9 +1051,7 @@ def _loading_keys(ctx: _Context, data: Mapping[str, Any]) -> dict[str, Any]:
                 out[key],
                 'only with ship.hydrostatics = "hull" (the loading is then solved on the hull)',
             )
-        if not finite_number(out[key]):
-            raise ctx.error(f"ship.{key}", out[key], "a finite number [m]")
-        out[key] = float(out[key])
+        out[key] = _number(ctx, f"ship.{key}", out[key])
     return out
 
 

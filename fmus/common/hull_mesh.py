@@ -228,9 +228,13 @@ class _HullForm:
             return self.Rb
         return math.sqrt(max(self.Rb**2 - (x - self.x_sphere) ** 2, 0.0))
 
-    def ray_hull(self, x: float, dy: np.ndarray, dz: np.ndarray) -> np.ndarray:
-        """Distance from the centre (0, zc) to the rounded-rectangle section along (dy, dz)."""
-        b, r = self.section(x)
+    def ray_hull(self, xs: np.ndarray, dy: np.ndarray, dz: np.ndarray) -> np.ndarray:
+        """Distance from the centre (0, zc) to the rounded-rectangle section along (dy, dz),
+        one row per station of ``xs`` (all stations in one array pass: a loop over stations
+        cost most of the hull generation)."""
+        sections = [self.section(float(x)) for x in xs]
+        b = np.array([bs for bs, _ in sections])[:, None]
+        r = np.array([rs for _, rs in sections])[:, None]
         zc, T = self.zc, self.T
         with np.errstate(divide="ignore", invalid="ignore"):
             ty = np.where(np.abs(dy) > 1e-15, b / np.abs(dy), np.inf)
@@ -243,21 +247,29 @@ class _HullForm:
         corner = (np.abs(y) > b - r) & (z > T - r)
         if np.any(corner):
             # exit of the ray from the bilge circle centred at (+-(b - r), T - r)
-            cy = np.sign(dy[corner]) * (b - r)
-            cz = T - r
+            rows = np.nonzero(corner)[0]
+            ddy, ddz = np.broadcast_to(dy, t.shape)[corner], np.broadcast_to(dz, t.shape)[corner]
+            rc = r[rows, 0]
+            cy = np.sign(ddy) * (b[rows, 0] - rc)
+            cz = T - rc
             ox, oz = -cy, zc - cz
-            ddy, ddz = dy[corner], dz[corner]
             bq = ox * ddy + oz * ddz
-            cq = ox * ox + oz * oz - r * r
+            cq = ox * ox + oz * oz - rc * rc
             t[corner] = -bq + np.sqrt(np.maximum(bq * bq - cq, 0.0))
         return t
 
-    def ray(self, x: float, dy: np.ndarray, dz: np.ndarray, hull: bool = True) -> np.ndarray:
-        t = self.ray_hull(x, dy, dz) if hull else np.zeros_like(dy)
-        rb = self.bulb_radius_at(x)
-        if rb > 0.0:
+    def rays(self, xs: np.ndarray, dy: np.ndarray, dz: np.ndarray) -> np.ndarray:
+        """Distance from the section centre to the surface along (dy, dz) at each station of
+        ``xs`` (rows): the hull section aft of the FP, at least the bulb's radius on it."""
+        t = np.zeros((len(xs), len(dy)))
+        hull = xs <= 0.5 * self.L + 1e-12
+        if hull.any():
+            t[hull] = self.ray_hull(xs[hull], dy, dz)
+        rb = np.array([self.bulb_radius_at(float(x)) for x in xs])
+        bulb = rb > 0.0
+        if bulb.any():
             # the bulb circle is centred on the section centre: distance = its radius
-            t = np.maximum(t, rb)
+            t[bulb] = np.maximum(t[bulb], rb[bulb, None])
         return t
 
 
@@ -301,13 +313,15 @@ def _stations(form: _HullForm, resolution: float) -> np.ndarray:
 
 
 def _rings(form: _HullForm, xs: np.ndarray, dy: np.ndarray, dz: np.ndarray) -> np.ndarray:
-    half = 0.5 * form.L
     rings = np.empty((len(xs), len(dy), 3))
-    for i, x in enumerate(xs):
-        t = form.ray(x, dy, dz, hull=x <= half + 1e-12)
-        rings[i, :, 0] = x
-        rings[i, :, 1] = t * dy
-        rings[i, :, 2] = form.raked(x, form.zc + t * dz)
+    t = form.rays(xs, dy, dz)
+    rings[:, :, 0] = xs[:, None]
+    rings[:, :, 1] = t * dy
+    z = form.zc + t * dz
+    if form.stem_rake > 0.0:
+        for i in np.flatnonzero(xs > form.x_foot):
+            z[i] = form.raked(float(xs[i]), z[i])
+    rings[:, :, 2] = z
     return rings
 
 

@@ -39,47 +39,67 @@ _MISS = (math.inf, -1)
 
 
 class _Panels:
-    """Structure-of-arrays copy of a panel set for the vectorised Moller-Trumbore test."""
+    """A panel set for the ray test: each panel's bounding sphere (one array pass finds the
+    few panels a ray can hit) and its corner and edge vectors for the exact test."""
 
-    __slots__ = ("index", "v0x", "v0y", "v0z", "e1x", "e1y", "e1z", "e2x", "e2y", "e2z")
+    __slots__ = ("index", "centre", "radius2", "corners")
 
     def __init__(self, mesh: HullMesh, index: np.ndarray) -> None:
         tri = mesh.triangles[index]
         v0 = mesh.vertices[tri[:, 0]]
         e1 = mesh.vertices[tri[:, 1]] - v0
         e2 = mesh.vertices[tri[:, 2]] - v0
-        self.index = np.ascontiguousarray(index, dtype=np.int64)
-        self.v0x, self.v0y, self.v0z = (np.ascontiguousarray(v0[:, i]) for i in range(3))
-        self.e1x, self.e1y, self.e1z = (np.ascontiguousarray(e1[:, i]) for i in range(3))
-        self.e2x, self.e2y, self.e2z = (np.ascontiguousarray(e2[:, i]) for i in range(3))
+        self.index = [int(k) for k in index]
+        corners = mesh.vertices[tri]  # (n, 3, 3)
+        centre = corners.mean(axis=1)
+        radius = np.sqrt(((corners - centre[:, None, :]) ** 2).sum(axis=2).max(axis=1))
+        self.centre = np.ascontiguousarray(centre)
+        # padded so that round-off in the sphere test can never drop a panel the exact test hits
+        self.radius2 = (radius * (1.0 + 1e-7) + 1e-9) ** 2
+        self.corners = [tuple(row) for row in np.hstack((v0, e1, e2)).tolist()]
 
     def nearest(
         self, ox: float, oy: float, oz: float, dx: float, dy: float, dz: float
     ) -> tuple[float, int]:
         """Nearest hit (t >= 0, edges inclusive) as (t, panel index); (inf, -1) if none.
-        Element-wise arithmetic only, so a panel gives bit-identical t in any subset."""
-        e1x, e1y, e1z, e2x, e2y, e2z = self.e1x, self.e1y, self.e1z, self.e2x, self.e2y, self.e2z
-        px = dy * e2z - dz * e2y
-        py = dz * e2x - dx * e2z
-        pz = dx * e2y - dy * e2x
-        det = e1x * px + e1y * py + e1z * pz
-        with np.errstate(all="ignore"):  # parallel panels: det = 0 -> inf/nan, masked below
+
+        Only the panels whose bounding sphere the ray's line meets get the exact test
+        (Moller & Trumbore 1997), in scalar arithmetic that is the same for a panel in any
+        subset, so the grid and the brute-force search agree bit for bit; ties go to the
+        lowest panel index (the index is sorted)."""
+        w = self.centre - (ox, oy, oz)
+        along = w @ (dx, dy, dz)
+        dd = dx * dx + dy * dy + dz * dz
+        # squared distance from each sphere centre to the line, padded for cancellation
+        ww = np.einsum("ij,ij->i", w, w)
+        near = np.flatnonzero(ww - along * along / dd <= self.radius2 + 1e-12 * ww)
+        best_t, best_k = _MISS
+        corners, index = self.corners, self.index
+        for j in near.tolist():
+            v0x, v0y, v0z, e1x, e1y, e1z, e2x, e2y, e2z = corners[j]
+            px = dy * e2z - dz * e2y
+            py = dz * e2x - dx * e2z
+            pz = dx * e2y - dy * e2x
+            det = e1x * px + e1y * py + e1z * pz
+            if det == 0.0:
+                continue
             inv = 1.0 / det
-            tx = ox - self.v0x
-            ty = oy - self.v0y
-            tz = oz - self.v0z
+            tx = ox - v0x
+            ty = oy - v0y
+            tz = oz - v0z
             u = (tx * px + ty * py + tz * pz) * inv
+            if u < 0.0 or u > 1.0:
+                continue
             qx = ty * e1z - tz * e1y
             qy = tz * e1x - tx * e1z
             qz = tx * e1y - ty * e1x
             v = (dx * qx + dy * qy + dz * qz) * inv
+            if v < 0.0 or u + v > 1.0:
+                continue
             t = (e2x * qx + e2y * qy + e2z * qz) * inv
-            hit = (det != 0.0) & (u >= 0.0) & (v >= 0.0) & (u + v <= 1.0) & (t >= 0.0)
-        if not hit.any():
-            return _MISS
-        t = np.where(hit, t, math.inf)
-        k = int(np.argmin(t))  # first minimum = lowest panel index among ties (index sorted)
-        return float(t[k]), int(self.index[k])
+            if t >= 0.0 and t < best_t:  # strict: the first (lowest index) of equal t's stays
+                best_t, best_k = t, index[j]
+        return best_t, best_k
 
 
 def brute_force_ray(mesh: HullMesh, origin: np.ndarray, direction: np.ndarray) -> tuple[float, int]:

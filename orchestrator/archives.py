@@ -125,12 +125,23 @@ def extract_archive(path: Path | str, dest: Path | str) -> Path:
         with zipfile.ZipFile(path) as archive:
             check_archive(archive, where)
             root.mkdir(parents=True, exist_ok=True)
+            # an empty folder holds no link a member could be resolved through, and the archive
+            # holds none (check_archive): the checked name alone then keeps it inside, without
+            # resolving every member's path (a third of the extraction time of our FMUs)
+            fresh = not any(root.iterdir())
+            base = root.resolve()
+            folders: set[Path] = set()
             for info in archive.infolist():
-                target = member_path(root, info.filename, where)
+                if fresh:
+                    target = base.joinpath(*check_member_name(info.filename, where).parts)
+                else:
+                    target = member_path(root, info.filename, where)
                 if info.is_dir():
                     target.mkdir(parents=True, exist_ok=True)
                     continue
-                target.parent.mkdir(parents=True, exist_ok=True)
+                if target.parent not in folders:
+                    target.parent.mkdir(parents=True, exist_ok=True)
+                    folders.add(target.parent)
                 copy_member(archive, info.filename, target, where)
     except zipfile.BadZipFile as error:
         shutil.rmtree(root, ignore_errors=True)

@@ -27,19 +27,13 @@ from groundsim.orchestrator.coupling import stop
 from groundsim.orchestrator.coupling.algorithms import ALGORITHMS
 from groundsim.orchestrator.coupling.connections import CouplingError
 from groundsim.orchestrator.coupling.master import FmuLoadError, exit_process
-from groundsim.orchestrator.fmu_build import build_all
-from groundsim.orchestrator.interop.host_env import HostEnvError, host_env
-from groundsim.orchestrator.interop.osp import export_osp
-from groundsim.orchestrator.interop.ssp import export_ssp
 from groundsim.orchestrator.results.folder import ResultsFolder, ResultsFolderError
-from groundsim.orchestrator.results.plots import plot_results
-from groundsim.orchestrator.results.store import read_results
 from groundsim.orchestrator.run import run_scenario
 from groundsim.orchestrator.scenario import ScenarioError, load_scenario
-from groundsim.orchestrator.ssd import InteropError
-from groundsim.orchestrator.sweeps.design import SweepError
-from groundsim.orchestrator.sweeps.report import make_report
-from groundsim.orchestrator.sweeps.runner import run_sweep
+
+# Each other command imports its own machinery (sweeps and Dask, OSP/SSP export, plotting,
+# the FMU builder) when it runs: a plain `groundsim run` then does not pay for them (about
+# 0.1 s of a 1-s command).
 
 EXIT_INCOMPLETE = 1
 EXIT_USAGE = 2
@@ -142,6 +136,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 
 def _cmd_plot(args: argparse.Namespace) -> int:
+    from groundsim.orchestrator.results.plots import plot_results
+    from groundsim.orchestrator.results.store import read_results
+
     try:
         ts, summary, record = read_results(args.results)
     except FileNotFoundError as error:
@@ -164,6 +161,8 @@ def _cmd_plot(args: argparse.Namespace) -> int:
 
 
 def _cmd_build(args: argparse.Namespace) -> int:
+    from groundsim.orchestrator.fmu_build import build_all
+
     for path in build_all(args.out):
         print(path)
     return 0
@@ -221,6 +220,9 @@ def _add_sweep_commands(subparsers: Any) -> None:
 
 
 def _cmd_sweep(args: Any) -> int:
+    from groundsim.orchestrator.sweeps.design import SweepError
+    from groundsim.orchestrator.sweeps.runner import run_sweep
+
     if logging.getLogger().getEffectiveLevel() > logging.DEBUG:  # quiet unless groundsim -v
         import distributed  # noqa: F401  (its import configures its loggers: then override)
 
@@ -263,6 +265,8 @@ def _cmd_sweep(args: Any) -> int:
 
 
 def _cmd_report(args: Any) -> int:
+    from groundsim.orchestrator.sweeps.report import make_report
+
     try:
         path = make_report(args.dir, confidence=args.confidence)
     except (FileNotFoundError, ValueError) as error:
@@ -311,6 +315,9 @@ def _add_interop_commands(subparsers: Any) -> None:
 
 
 def _cmd_export_osp(args: Any) -> int:
+    from groundsim.orchestrator.interop.osp import export_osp
+    from groundsim.orchestrator.ssd import InteropError
+
     try:
         path = export_osp(args.scenario, args.dir, groups=args.group_connections)
     except InteropError as error:
@@ -323,6 +330,8 @@ def _cmd_export_osp(args: Any) -> int:
 def _cmd_host_env(args: Any) -> int:
     import shlex
 
+    from groundsim.orchestrator.interop.host_env import HostEnvError, host_env
+
     try:
         env = host_env()
     except HostEnvError as error:
@@ -334,6 +343,9 @@ def _cmd_host_env(args: Any) -> int:
 
 
 def _cmd_export_ssp(args: Any) -> int:
+    from groundsim.orchestrator.interop.ssp import export_ssp
+    from groundsim.orchestrator.ssd import InteropError
+
     if args.file.suffix.lower() != ".ssp":
         print(f"groundsim: error: {args.file}: the archive name must end in .ssp", file=sys.stderr)
         return 2

@@ -27,6 +27,9 @@ from groundsim.orchestrator.scenario import Scenario, ScenarioError, load_scenar
 
 _MASTERS: OrderedDict[tuple[Any, ...], Master] = OrderedDict()
 _MAX_MASTERS = 4
+#: FMU files of groundsim's own build cache (``ensure_fmus``): built from this source tree,
+#: whose modelDescriptions the tests validate, so loading them skips the schema check
+_BUILT: set[Path] = set()
 #: one case at a time per process: pythonfmu FMUs share one interpreter and the cached masters
 #: are not thread-safe, so cases on a worker started with several threads serialise on it
 RUN_LOCK = threading.Lock()
@@ -44,7 +47,9 @@ def scenario_fmu_paths(
             out[spec.name] = spec.fmu_path
             continue
         if built is None or spec.model not in built:
-            built = {**ensure_fmus(), **(fmus or {})}
+            own = ensure_fmus()
+            _BUILT.update(Path(p).resolve() for p in own.values())
+            built = {**own, **(fmus or {})}
         if spec.model not in built:
             raise ScenarioError(
                 f"no FMU built for model {spec.model} (instance {spec.name}); built: "
@@ -71,6 +76,7 @@ def master_for(scenario: Scenario, fmu_paths: Mapping[str, Path]) -> Master:
     start = scenario.master.start or (scenario.role("ship").name if scenario.role("ship") else None)
     master = Master(
         fmu_paths,
+        prevalidated=[p for p in fmu_paths.values() if Path(p).resolve() in _BUILT],
         add=scenario.add_connections,
         remove=scenario.remove_connections,
         order=scenario.master.order,

@@ -243,8 +243,12 @@ def extraction_folder() -> str:
     return chosen
 
 
-def load_fmu_file(path: Path | str) -> FmuFile:
-    """Extract and read ``path`` once per process (keyed by path, size and mtime)."""
+def load_fmu_file(path: Path | str, validate: bool = True) -> FmuFile:
+    """Extract and read ``path`` once per process (keyed by path, size and mtime).
+
+    ``validate``: check the modelDescription against the FMI schema (fmpy), as every FMU
+    from outside needs; ``False`` only for FMUs this process's builder wrote and the tests
+    validate (the schema check is two thirds of reading a modelDescription)."""
     p = Path(path).resolve()
     if not p.is_file():
         raise FmuLoadError(f"FMU file {p} does not exist")
@@ -253,7 +257,7 @@ def load_fmu_file(path: Path | str) -> FmuFile:
     f = _FILES.get(key)
     if f is None:
         try:
-            md = read_model_description(str(p))
+            md = read_model_description(str(p), validate=validate)
         except Exception as error:
             raise FmuLoadError(f"{p} is not a readable FMU: {error}") from None
         if md.coSimulation is None:
@@ -490,6 +494,8 @@ class Master:
     ``"A.x -> B.y"``) applied to it. ``order``: explicit execution order (all instances), or
     ``start``: the instance the topological order starts from (default: the first).
     ``default_wiring=False`` starts from no connections at all (only ``add``).
+    ``prevalidated``: FMU files whose modelDescription need not be schema-checked again (the
+    FMUs of groundsim's own build cache); every other file is validated when it is loaded.
 
     The instances are created here and reused by every ``run`` (reset in between); call
     ``close`` (or use ``with``) to free them.
@@ -505,6 +511,7 @@ class Master:
         order: Iterable[str] | None = None,
         start: str | None = None,
         default_wiring: bool = True,
+        prevalidated: Iterable[Path | str] = (),
     ) -> None:
         if not fmus:
             raise CouplingError("a co-simulation needs at least one FMU")
@@ -522,7 +529,11 @@ class Master:
         # process (a few hundred bytes per master; sweeps reuse masters).
         _KEEP_ALIVE.append((cb, self._logger_fn))
 
-        self.files = {name: load_fmu_file(path) for name, path in fmus.items()}
+        trusted = {Path(p).resolve() for p in prevalidated}
+        self.files = {
+            name: load_fmu_file(path, validate=Path(path).resolve() not in trusted)
+            for name, path in fmus.items()
+        }
         ports = {name: f.ports(name) for name, f in self.files.items()}
         if connections is None:
             graph = ConnectionGraph.default(ports) if default_wiring else ConnectionGraph(ports)

@@ -42,9 +42,11 @@ from __future__ import annotations
 import datetime
 import json
 import math
+import re
 import uuid
 from typing import Any, ClassVar
 from xml.etree.ElementTree import Element, SubElement
+from xml.sax.saxutils import unescape
 
 from pythonfmu import Fmi2Slave
 from pythonfmu.default_experiment import DefaultExperiment
@@ -56,6 +58,13 @@ from ..variables import ParameterError, Variable, check_parameters
 
 #: modelDescription path -> (variable names, GUID) (instances of one FMU parse it once)
 _MD_NAMES: dict[str, tuple[list[str], str | None]] = {}
+#: the name attribute of each ScalarVariable element, and the entities an attribute may use
+_VARIABLE_NAME = re.compile(r"<ScalarVariable\s[^>]*?\bname\s*=\s*[\"']([^\"']*)[\"']")
+_XML_QUOTES = {"&quot;": '"', "&apos;": "'"}
+#: (class, model name, feedthrough) -> (its VARIABLES, their GUID)
+_GUIDS: dict[tuple[Any, ...], tuple[tuple[Variable, ...], uuid.UUID]] = {}
+#: the guid attribute of the root element fmiModelDescription (the first element of the file)
+_GUID_ATTRIBUTE = re.compile(r"<fmiModelDescription\b[^>]*?\sguid\s*=\s*[\"']([^\"']*)[\"']")
 
 #: namespace of the GUIDs of groundsim FMUs (``interface_guid``); never change it, or every
 #: FMU gets a new GUID
@@ -289,7 +298,15 @@ class GroundsimSlave(Fmi2Slave):
     def model_guid(cls) -> uuid.UUID:
         """This model's GUID, derived from ``MODEL_NAME``, ``VARIABLES`` and
         ``DIRECT_FEEDTHROUGH`` (``interface_guid``; the ``GUID`` attribute is ignored)."""
-        return interface_guid(cls.MODEL_NAME, cls.VARIABLES, cls.DIRECT_FEEDTHROUGH)
+        # the interface text is a JSON of every variable: made once per class and interface
+        key = (cls, cls.MODEL_NAME, cls.DIRECT_FEEDTHROUGH)
+        cached = _GUIDS.get(key)
+        if cached is None or cached[0] is not cls.VARIABLES:
+            cached = _GUIDS[key] = (
+                cls.VARIABLES,
+                interface_guid(cls.MODEL_NAME, cls.VARIABLES, cls.DIRECT_FEEDTHROUGH),
+            )
+        return cached[1]
 
     def _check_model_description(self) -> None:
         """Refuse to run when the loaded adapter does not match this FMU's modelDescription.
@@ -303,16 +320,22 @@ class GroundsimSlave(Fmi2Slave):
         if not self.resources:
             return
         from pathlib import Path
-        from xml.etree import ElementTree
 
         md = Path(self.resources).parent / "modelDescription.xml"
         known = _MD_NAMES.get(str(md))
         if known is None:
             if not md.is_file():
                 return  # being built: there is no modelDescription yet
-            root = ElementTree.parse(md).getroot()
-            names = [v.get("name") for v in root.iter("ScalarVariable")]
-            known = _MD_NAMES[str(md)] = (names, root.get("guid"))
+            # the names in document order and the root's guid, read by pattern: parsing the
+            # whole file cost 7 ms per instance (a tampered file can keep a stale GUID, so the
+            # names are compared as well)
+            text = md.read_text(encoding="utf-8", errors="replace")
+            found = _GUID_ATTRIBUTE.search(text)
+            known = (
+                [unescape(n, _XML_QUOTES) for n in _VARIABLE_NAME.findall(text)],
+                None if found is None else found.group(1),
+            )
+            _MD_NAMES[str(md)] = known
         names, guid = known
         mismatch = None
         if names != [v.name for v in self.VARIABLES]:

@@ -38,25 +38,40 @@ MAX_AUTO_BLOCKS = 2_000_000
 _MISS = (math.inf, -1)
 
 
-class _Panels:
-    """A panel set for the ray test: each panel's bounding sphere (one array pass finds the
-    few panels a ray can hit) and its corner and edge vectors for the exact test."""
+class _PanelTable:
+    """What the ray test needs of every panel of a mesh, computed once in array passes:
+    bounding spheres (centre, padded squared radius) and corner + edge vectors."""
 
-    __slots__ = ("index", "centre", "radius2", "corners")
-
-    def __init__(self, mesh: HullMesh, index: np.ndarray) -> None:
-        tri = mesh.triangles[index]
-        v0 = mesh.vertices[tri[:, 0]]
-        e1 = mesh.vertices[tri[:, 1]] - v0
-        e2 = mesh.vertices[tri[:, 2]] - v0
-        self.index = [int(k) for k in index]
-        corners = mesh.vertices[tri]  # (n, 3, 3)
+    def __init__(self, mesh: HullMesh) -> None:
+        corners = mesh.vertices[mesh.triangles]  # (n, 3, 3)
+        v0 = corners[:, 0]
         centre = corners.mean(axis=1)
         radius = np.sqrt(((corners - centre[:, None, :]) ** 2).sum(axis=2).max(axis=1))
         self.centre = np.ascontiguousarray(centre)
         # padded so that round-off in the sphere test can never drop a panel the exact test hits
         self.radius2 = (radius * (1.0 + 1e-7) + 1e-9) ** 2
-        self.corners = [tuple(row) for row in np.hstack((v0, e1, e2)).tolist()]
+        rows = np.hstack((v0, corners[:, 1] - v0, corners[:, 2] - v0)).tolist()
+        self.corners = [tuple(row) for row in rows]
+
+
+class _Panels:
+    """A panel set for the ray test: each panel's bounding sphere (one array pass finds the
+    few panels a ray can hit) and its corner and edge vectors for the exact test. Built on
+    its first test (most blocks of a grid are never visited by a ray)."""
+
+    __slots__ = ("_table", "index", "_ids", "centre", "radius2", "corners")
+
+    def __init__(self, table: _PanelTable, index: np.ndarray) -> None:
+        self._table, self.index = table, index  #: mesh panel indices, ascending
+        self.centre = None
+
+    def _build(self) -> None:
+        table, index = self._table, self.index
+        self._ids = [int(k) for k in index]
+        self.centre = np.ascontiguousarray(table.centre[index])
+        self.radius2 = table.radius2[index]
+        corners = table.corners
+        self.corners = [corners[k] for k in self._ids]
 
     def nearest(
         self, ox: float, oy: float, oz: float, dx: float, dy: float, dz: float
@@ -67,6 +82,8 @@ class _Panels:
         (Moller & Trumbore 1997), in scalar arithmetic that is the same for a panel in any
         subset, so the grid and the brute-force search agree bit for bit; ties go to the
         lowest panel index (the index is sorted)."""
+        if self.centre is None:
+            self._build()
         w = self.centre - (ox, oy, oz)
         along = w @ (dx, dy, dz)
         dd = dx * dx + dy * dy + dz * dz
@@ -74,7 +91,7 @@ class _Panels:
         ww = np.einsum("ij,ij->i", w, w)
         near = np.flatnonzero(ww - along * along / dd <= self.radius2 + 1e-12 * ww)
         best_t, best_k = _MISS
-        corners, index = self.corners, self.index
+        corners, index = self.corners, self._ids
         for j in near.tolist():
             v0x, v0y, v0z, e1x, e1y, e1z, e2x, e2y, e2z = corners[j]
             px = dy * e2z - dz * e2y
@@ -105,7 +122,7 @@ class _Panels:
 def brute_force_ray(mesh: HullMesh, origin: np.ndarray, direction: np.ndarray) -> tuple[float, int]:
     """Nearest intersection of the ray ``origin + t direction`` (t >= 0) with any panel of
     ``mesh``: (t, panel index), or (inf, -1). Tests every panel (the reference)."""
-    panels = _Panels(mesh, np.arange(mesh.n_triangles))
+    panels = _Panels(_PanelTable(mesh), np.arange(mesh.n_triangles))
     return panels.nearest(*map(float, origin), *map(float, direction))
 
 
@@ -200,8 +217,9 @@ class ContactGrid:
         flat, owner = flat[order], owner[order]
         keys, first = np.unique(flat, return_index=True)
         bounds = np.append(first, len(flat))
+        table = _PanelTable(mesh)
         self._blocks: dict[int, _Panels] = {
-            int(key): _Panels(mesh, owner[bounds[i] : bounds[i + 1]]) for i, key in enumerate(keys)
+            int(key): _Panels(table, owner[bounds[i] : bounds[i + 1]]) for i, key in enumerate(keys)
         }
         self.n_blocks_used = len(self._blocks)
         self.mean_panels_per_block = float(len(flat) / max(len(keys), 1))
@@ -294,5 +312,5 @@ def brute_force_contact(
     mesh: HullMesh, tip_body: tuple[float, float, float], down_body: tuple[float, float, float]
 ) -> ContactResult:
     """``ContactGrid.query`` done by testing every panel (the tests' reference)."""
-    panels = _Panels(mesh, np.arange(mesh.n_triangles))
+    panels = _Panels(_PanelTable(mesh), np.arange(mesh.n_triangles))
     return vertical_contact(panels.nearest, tip_body, down_body, mesh.normals)

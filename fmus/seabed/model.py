@@ -29,6 +29,7 @@ from ..common.rock_geometry import Rock
 from ..common.variables import check_parameters
 from .contact_search import CLEARANCE_NO_HULL, ContactGrid
 from .parameters import VARIABLES
+from .pedersen1994 import Pedersen1994Soil
 from .soft_soil import SoftSeabed
 
 _CACHE: OrderedDict[tuple[Any, ...], _Hull] = OrderedDict()
@@ -119,11 +120,13 @@ class SeabedModel:
     def __init__(self, parameters: Mapping[str, Any], mesh: HullMesh | None = None) -> None:
         p = check_parameters(VARIABLES, parameters, allow_unknown=False)
         self.parameters = p
-        if mesh is None:
-            self._hull = build_hull(p)
-        else:  # a hull given directly (direct mode, tests): the hull parameters are unused
+        # Pedersen's closed-form soil model carries its own idealised bow: no hull mesh
+        closed_form = p["seabed_type"] == "soft" and p["soil_model"] == "pedersen1994"
+        if mesh is not None:  # a hull given directly (direct mode, tests): hull parameters unused
             self._hull = _Hull(mesh, float(p["contact_block_size"]))
-        self.mesh = self._hull.mesh
+        else:
+            self._hull = None if closed_form else build_hull(p)
+        self.mesh = None if self._hull is None else self._hull.mesh
         self._rock_grid = self._hull.grid if p["seabed_type"] == "rock" else None
         self.seabed_type = p["seabed_type"]
         self.rock = Rock(
@@ -134,8 +137,10 @@ class SeabedModel:
             p["rock_semi_apex_angle"],
         )
         self._tip = (self.rock.north, self.rock.east, self.rock.depth)
-        self.soil = None
-        if self.seabed_type == "soft":
+        self.soil: SoftSeabed | Pedersen1994Soil | None = None
+        if closed_form:
+            self.soil = Pedersen1994Soil(p)
+        elif self.seabed_type == "soft":
             self.soil = SoftSeabed(p, self.mesh)
         self.soil_work = 0.0
         self._power = 0.0

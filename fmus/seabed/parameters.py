@@ -107,6 +107,7 @@ ROCK_PARAMETERS: tuple[Variable, ...] = (
     ),
 )
 
+from .pedersen1994 import PEDERSEN1994_PARAMETERS  # noqa: E402  (the second soil model)
 from .soft_soil import SOIL_PARAMETERS  # noqa: E402  (the soil model's parameters)
 
 #: the 12 pose/velocity outputs of ShipDynamics, same names (fmus.common.ports)
@@ -161,7 +162,9 @@ OUTPUTS: tuple[Variable, ...] = (
 )
 OUTPUT_NAMES = tuple(v.name for v in OUTPUTS)
 
-PARAMETERS: tuple[Variable, ...] = HULL_PARAMETERS + ROCK_PARAMETERS + tuple(SOIL_PARAMETERS)
+PARAMETERS: tuple[Variable, ...] = (
+    HULL_PARAMETERS + ROCK_PARAMETERS + tuple(SOIL_PARAMETERS) + PEDERSEN1994_PARAMETERS
+)
 VARIABLES: tuple[Variable, ...] = PARAMETERS + INPUTS + OUTPUTS
 
 

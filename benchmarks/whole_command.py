@@ -1,0 +1,210 @@
+"""What a user waits for: whole ``groundsim run`` processes, and libcosim's whole process on
+the same exported system, side by side on this machine.
+
+    python benchmarks/whole_command.py [--repeat N] [--soft] [--baseline-python PY]
+
+Each row is one command in a process of its own, timed from start to exit (median of N runs
+after one warm-up run, which also fills the FMU build cache and the bytecode cache; the
+children run with ``PYTHONDONTWRITEBYTECODE`` unset, as on a user's machine):
+
+- ``groundsim run examples/rock_grounding.toml --no-plots`` (three FMUs, Gauss-Seidel);
+- the same with ``--direct`` (no FMI);
+- libcosim (libcosimpy) loading and running the same system exported by
+  ``groundsim export-osp``, recording every output at the scenario's output interval
+  (``interop.osp.run_libcosim``), in its own process;
+- with ``--soft``: ``examples/soft_grounding_test1.toml`` and its peak memory (max RSS).
+
+``--baseline-python PY`` runs the groundsim rows again with another interpreter whose
+``groundsim`` is an earlier checkout (a virtual environment with that checkout installed in
+editable mode), so before and after are measured in one run; ratios are baseline / now.
+
+Then one more run of the rock case in a process that times its phases (imports, scenario and
+results folder, master build = FMU extraction and instantiation, initialisation = hull mesh
+and contact grid, the stepping loop, results), the breakdown docs/performance.md records.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+ROCK = ROOT / "examples" / "rock_grounding.toml"
+SOFT = ROOT / "examples" / "soft_grounding_test1.toml"
+
+#: a child that runs a command and prints its own peak memory (max RSS of the grandchild, KiB)
+PEAK = """
+import resource, subprocess, sys
+status = subprocess.run(sys.argv[1:], stdout=subprocess.DEVNULL).returncode
+print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)
+sys.exit(status)
+"""
+
+LIBCOSIM = """
+import os, sys
+from groundsim.orchestrator.interop.osp import run_libcosim
+r = run_libcosim(sys.argv[1], output_interval=float(sys.argv[2]))
+sys.stdout.flush()
+os._exit(0 if r.complete else 1)
+"""
+
+#: the rock case with its phases timed (the same calls as ``groundsim run``)
+PHASES = """
+import time; T0 = time.perf_counter()
+import sys
+from groundsim.orchestrator import cli
+T1 = time.perf_counter()
+from groundsim.orchestrator.coupling import master as M
+marks = {}
+def wrap(name, fn):
+    def timed(*a, **k):
+        marks[name + "0"] = time.perf_counter()
+        r = fn(*a, **k)
+        marks[name + "1"] = time.perf_counter()
+        return r
+    return timed
+M.Master.__init__ = wrap("build", M.Master.__init__)
+M.Master._initialise = wrap("init", M.Master._initialise)
+M.Master.run = wrap("run", M.Master.run)
+status = cli.main(["run", sys.argv[1], "--no-plots", "--out", sys.argv[2]])
+T2 = time.perf_counter()
+phases = [
+    ("interpreter start to first line", None),
+    ("imports (groundsim.orchestrator.cli)", T1 - T0),
+    ("scenario, results folder, FMU cache check", marks["build0"] - T1),
+    ("master build (FMU extraction, instantiation)", marks["build1"] - marks["build0"]),
+    ("initialisation (hull mesh, contact grid)", marks["init1"] - marks["init0"]),
+    ("stepping loop", marks["run1"] - marks["init1"]),
+    ("results, summary, exit", T2 - marks["run1"]),
+]
+for label, value in phases[1:]:
+    print(f"{label}\\t{value:.4f}")
+M.exit_process(status)
+"""
+
+
+def child_environment() -> dict[str, str]:
+    env = dict(os.environ)
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    return env
+
+
+def timed(command: list[str], env: dict[str, str]) -> float:
+    start = time.perf_counter()
+    proc = subprocess.run(command, capture_output=True, text=True, env=env)
+    wall = time.perf_counter() - start
+    if proc.returncode != 0:
+        raise SystemExit(f"{' '.join(command)}: status {proc.returncode}\n{proc.stderr[-2000:]}")
+    return wall
+
+
+def median_of(n: int, command: list[str], env: dict[str, str]) -> tuple[float, list[float]]:
+    timed(command, env)  # warm-up: build cache, bytecode, page cache
+    walls = [timed(command, env) for _ in range(n)]
+    return statistics.median(walls), walls
+
+
+def peak_kib(command: list[str], env: dict[str, str]) -> int:
+    proc = subprocess.run(
+        [sys.executable, "-c", PEAK, *command], capture_output=True, text=True, env=env
+    )
+    if proc.returncode != 0:
+        raise SystemExit(f"{' '.join(command)}: status {proc.returncode}\n{proc.stderr[-2000:]}")
+    return int(proc.stdout.split()[-1])
+
+
+def groundsim_of(python: str) -> str:
+    return str(Path(python).with_name("groundsim"))
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--soft", action="store_true", help="also the soft-bed test-1 example")
+    ap.add_argument("--baseline-python", default=None, help="interpreter of an earlier checkout")
+    args = ap.parse_args(argv)
+    env = child_environment()
+    work = Path(tempfile.mkdtemp(prefix="whole_command_"))
+    print(
+        f"machine: {platform.machine()}, {os.cpu_count()} cores, {platform.processor() or '?'}, "
+        f"Python {platform.python_version()}, load average {os.getloadavg()[0]:.2f} at start"
+    )
+    print(f"median of {args.repeat} runs after a warm-up; bytecode cache on\n")
+
+    interpreters = [("now", sys.executable)]
+    if args.baseline_python:
+        interpreters.append(("baseline", args.baseline_python))
+    cases = [
+        ("rock, FMI", [str(ROCK), "--no-plots"]),
+        ("rock, --direct", [str(ROCK), "--no-plots", "--direct"]),
+    ]
+    if args.soft:
+        cases.append(("soft test 1, FMI", [str(SOFT), "--no-plots"]))
+    results: dict[tuple[str, str], float] = {}
+    print(f"| command | {' | '.join(label for label, _ in interpreters)} |")
+    print(f"|---|{'---|' * len(interpreters)}")
+    for case, extra in cases:
+        cells = []
+        for label, python in interpreters:
+            out = work / f"{label}_{case.replace(' ', '_').replace(',', '')}"
+            command = [groundsim_of(python), "run", *extra, "--out", str(out)]
+            wall, _ = median_of(args.repeat, command, env)
+            results[(case, label)] = wall
+            cell = f"{wall:.3f} s"
+            if case.startswith("soft"):
+                cell += f", {peak_kib(command, env) / 1024:.0f} MiB"
+            cells.append(cell)
+        print(f"| `groundsim run` {case} | {' | '.join(cells)} |")
+
+    # libcosim on the same system, exported once
+    osp = work / "osp"
+    subprocess.run(
+        [groundsim_of(sys.executable), "export-osp", str(ROCK), str(osp)],
+        check=True,
+        capture_output=True,
+        env=env,
+    )
+    from groundsim.orchestrator.scenario import load_scenario
+
+    interval = load_scenario(ROCK).master.output_interval
+    libcosim, _ = median_of(
+        args.repeat, [sys.executable, "-c", LIBCOSIM, str(osp), repr(interval)], env
+    )
+    print(f"| libcosim, same exported system (`run_libcosim`) | {libcosim:.3f} s |")
+    rock = results[("rock, FMI", "now")]
+    print(f"\nlibcosim / groundsim run (rock, FMI): {libcosim / rock:.2f}")
+    print(f"direct / FMI (rock): {results[('rock, --direct', 'now')] / rock:.2f}")
+    if args.baseline_python:
+        for case, _ in cases:
+            before, now = results[(case, "baseline")], results[(case, "now")]
+            print(f"baseline / now, {case}: {before / now:.2f}")
+
+    print("\nphases of one rock run (now):")
+    proc = subprocess.run(
+        [sys.executable, "-c", PHASES, str(ROCK), str(work / "phases")],
+        capture_output=True,
+        text=True,
+        env=env,
+        check=True,
+    )
+    total = 0.0
+    for line in proc.stdout.strip().splitlines():
+        if "\t" not in line:
+            continue  # the run's own summary table
+        label, value = line.split("\t")
+        total += float(value)
+        print(f"  {label:<48} {float(value):.3f} s")
+    print(f"  {'sum (interpreter start not included)':<48} {total:.3f} s")
+    print(f"load average {os.getloadavg()[0]:.2f} at the end")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

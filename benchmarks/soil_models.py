@@ -1,0 +1,122 @@
+"""The two soft-soil models against each other and against the rock reference case, one process.
+
+    python benchmarks/soil_models.py [--repeat N] [--compare]
+
+Runs large-scale test 1 at 1:12 (``examples/soft_grounding_test1.toml``, the panel model) and
+the same file with Pedersen's closed-form model
+(``examples/soft_grounding_test1_pedersen1994.toml``), then the rock reference case
+``examples/rock_grounding.toml``, each through the FMI co-simulation; prints the wall time of
+each (best of N after a warm-up run that builds and loads the FMUs and the hull mesh) and the
+ratios pedersen1994 / panel and pedersen1994 / rock. ``--compare`` adds the term-by-term
+comparison of docs/validation.md section 1.9: along the pedersen1994 run, at a few times,
+both models' pore-pressure, drained-rupture and friction forces at the same pose, and the
+effective friction coefficient (reaction tangential to the slope / normal to it).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import platform
+from pathlib import Path
+
+import numpy as np
+from cosim import best_of
+from groundsim.fmus.common.frames import rotation_body_to_earth
+from groundsim.fmus.seabed.model import SeabedModel
+from groundsim.orchestrator.run import run_scenario
+from groundsim.orchestrator.scenario import load_scenario
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLES = ROOT / "examples"
+
+
+def timed(path: Path, repeat: int) -> tuple[float, object]:
+    scenario = load_scenario(path)
+    run_scenario(scenario, plots=False)  # warm-up: FMU build and load, hull mesh cache
+    return best_of(repeat, lambda: run_scenario(scenario, plots=False))
+
+
+def effective_friction(force: np.ndarray, pitch: float, slope: float) -> float:
+    """|reaction along the slope| / |reaction normal to it| of a body-frame soil force (x, z)
+    in the ship's plane of symmetry: rotated by the pitch to the earth frame, then by the
+    slope angle."""
+    fx, fz = force[0], force[2]
+    horizontal = math.cos(pitch) * fx + math.sin(pitch) * fz
+    vertical = -math.sin(pitch) * fx + math.cos(pitch) * fz
+    b = math.atan(slope)
+    along = math.cos(b) * horizontal - math.sin(b) * vertical
+    normal = math.sin(b) * horizontal + math.cos(b) * vertical
+    return abs(along) / abs(normal) if normal else math.nan
+
+
+def compare(times: tuple[float, ...] = (0.5, 1.0, 2.0, 3.0, 4.0)) -> None:
+    closed = load_scenario(EXAMPLES / "soft_grounding_test1_pedersen1994.toml")
+    panel_scenario = load_scenario(EXAMPLES / "soft_grounding_test1.toml")
+    result = run_scenario(closed, plots=False)
+    ts = result.timeseries
+    models = {
+        "pedersen1994": SeabedModel(closed.seabed),
+        "panel": SeabedModel(panel_scenario.seabed),
+    }
+    slope = float(closed.seabed["seabed_slope_upper"])
+    print(
+        f"pedersen1994 test 1 at 1:12: stopping distance {result.summary['stopping_distance']:.2f} m"
+    )
+    print(
+        "| t s | model | pore x, z kN | drained x, z kN | friction x, z kN | effective friction |"
+    )
+    print("|---|---|---|---|---|---|")
+    names = ("north", "east", "down", "roll", "pitch", "yaw")
+    rates = ("surge_velocity", "sway_velocity", "heave_velocity", "roll_rate", "pitch_rate",
+             "yaw_rate")  # fmt: skip
+    for t in times:
+        i = int(np.argmin(np.abs(ts.time - t)))
+        eta = np.array([ts[f"ShipDynamics.{n}"][i] for n in names])
+        nu = np.array([ts[f"ShipDynamics.{n}"][i] for n in rates])
+        j = max(i - 1, 0)
+        nu_prev = np.array([ts[f"ShipDynamics.{n}"][j] for n in rates])
+        dt = ts.time[i] - ts.time[j]
+        nu_dot = (nu - nu_prev) / dt if dt > 0 else np.zeros(6)
+        rotation = rotation_body_to_earth(*eta[3:])
+        for name, model in models.items():
+            c = model.soil.components(rotation, eta[:3], nu, nu_dot)
+            mu = effective_friction(c["total"], float(eta[4]), slope)
+
+            def kn(v: np.ndarray) -> str:
+                return f"{v[0] / 1e3:.1f}, {v[2] / 1e3:.1f}"
+
+            print(f"| {ts.time[i]:.1f} | {name} | {kn(c['pore'])} | {kn(c['drained'])} | "
+                  f"{kn(c['friction'])} | {mu:.2f} |")  # fmt: skip
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=2)
+    parser.add_argument("--compare", action="store_true")
+    args = parser.parse_args(argv)
+    print(f"{platform.node()} ({os.cpu_count()} cores), load average {os.getloadavg()[0]:.1f}")
+    cases = {
+        "panel (test 1, 1:12)": EXAMPLES / "soft_grounding_test1.toml",
+        "pedersen1994 (test 1, 1:12)": EXAMPLES / "soft_grounding_test1_pedersen1994.toml",
+        "rock reference case": EXAMPLES / "rock_grounding.toml",
+    }
+    walls = {}
+    for label, path in cases.items():
+        wall, result = timed(path, args.repeat)
+        walls[label] = wall
+        steps = result.run_info["stats"]["macro_steps"] if hasattr(result, "run_info") else None
+        extra = f", {steps} macro steps" if steps else ""
+        print(f"{label}: {wall:.2f} s wall (best of {args.repeat}){extra}, "
+              f"stopping distance {result.summary['stopping_distance']:.2f} m")  # fmt: skip
+    closed = walls["pedersen1994 (test 1, 1:12)"]
+    print(f"pedersen1994 / panel: {closed / walls['panel (test 1, 1:12)']:.2f}")
+    print(f"pedersen1994 / rock reference: {closed / walls['rock reference case']:.2f}")
+    if args.compare:
+        compare()
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -36,7 +36,6 @@ from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
-from scipy.special import ellipe
 
 from ..common.constants import GRAVITY
 from ..common.variables import (
@@ -197,6 +196,28 @@ def polygon_second_moments(points: np.ndarray, u1: np.ndarray, u2: np.ndarray) -
     return sign * np.array((i_yy, i_xx, i_xy))
 
 
+def complete_elliptic_e(m: float) -> float:
+    """E(m), the complete elliptic integral of the second kind of parameter m = k^2 in [0, 1],
+    by the arithmetic-geometric mean (Abramowitz & Stegun 1964, 17.6.3-17.6.4):
+    E = K (1 - sum 2^(n-1) c_n^2), K = pi / (2 a_N), c_0^2 = m, c_(n+1) = (a_n - b_n)/2.
+    Converges quadratically: machine precision in at most six steps below m = 1 - 1e-12.
+    Written out here so that the FMU needs no scipy (scipy.special costs 0.3 s to import)."""
+    if not 0.0 <= m <= 1.0:
+        raise ValueError(f"complete_elliptic_e: m = {m!r} outside [0, 1]")
+    if m == 1.0:
+        return 1.0
+    a, b = 1.0, math.sqrt(1.0 - m)
+    total, power = 0.5 * m, 0.5  # the n = 0 term 2^(-1) c_0^2
+    for _ in range(64):  # at most six steps do the work; the cap guards a last-ulp cycle
+        if a - b <= 4e-16 * a:
+            break
+        c = 0.5 * (a - b)
+        a, b = 0.5 * (a + b), math.sqrt(a * b)
+        power *= 2.0
+        total += power * c * c
+    return 0.5 * math.pi / a * (1.0 - total)
+
+
 def elliptic_plate_added_volume(area: float, aspect: float) -> float:
     """C_m V_R [m3] of a flat elliptic plate moving normal to itself in unbounded fluid: the
     added mass / density (4/3) pi a b^2 / E(m), m = 1 - (b/a)^2 (Lamb 1932, §373; E the
@@ -206,7 +227,7 @@ def elliptic_plate_added_volume(area: float, aspect: float) -> float:
         return 0.0
     aspect = max(aspect, 1.0)
     b = math.sqrt(area / (math.pi * aspect))
-    return 4.0 / 3.0 * math.pi * aspect * b**3 / float(ellipe(1.0 - 1.0 / (aspect * aspect)))
+    return 4.0 / 3.0 * math.pi * aspect * b**3 / complete_elliptic_e(1.0 - 1.0 / (aspect * aspect))
 
 
 def width_integrals(points: np.ndarray) -> tuple[float, float, float, float]:

@@ -193,3 +193,18 @@ def test_history_restores_exactly_after_a_json_round_trip():
 def test_bad_values_fail_naming_the_parameter(name, value, text):
     with pytest.raises(ParameterError, match=text):
         model(**{name: value})
+
+
+def test_complete_elliptic_integral_against_scipy_and_closed_form() -> None:
+    # the FMU computes E(m) by the arithmetic-geometric mean instead of importing scipy;
+    # reference: scipy.special.ellipe, and E(0) = pi/2, E(1) = 1, E(1/2) = 1.3506438810476755
+    from groundsim.fmus.seabed.pedersen1994 import complete_elliptic_e
+    from scipy.special import ellipe
+
+    assert complete_elliptic_e(0.0) == pytest.approx(math.pi / 2, rel=1e-15)
+    assert complete_elliptic_e(1.0) == 1.0
+    assert complete_elliptic_e(0.5) == pytest.approx(1.3506438810476755, rel=1e-14)
+    for m in [*np.linspace(0.0, 1.0, 201), *(1.0 - np.logspace(-14, -1, 27))]:
+        assert complete_elliptic_e(float(m)) == pytest.approx(float(ellipe(m)), rel=1e-14), m
+    with pytest.raises(ValueError, match="outside"):
+        complete_elliptic_e(1.5)

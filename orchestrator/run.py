@@ -207,6 +207,8 @@ def _run_direct(scenario: Scenario, progress: Callable | None) -> RunResult:
         return direct.run_direct(scenario, progress=progress)
     except ScenarioError:
         raise
+    except direct.DirectModeError as error:  # refused before it ran: the scenario's fault
+        raise ScenarioError(f"{scenario.path or 'scenario'}: {error}") from None
     except Exception as e:  # the direct mode's own failure: record it like an FMU failure
         return RunResult(
             timeseries=TimeSeries([], {}),

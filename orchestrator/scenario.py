@@ -84,7 +84,10 @@ MASTER_KEYS = {
     "max_iterations": "iteration cap of iterative-gauss-seidel",
     "order": "explicit execution order (list of instance names)",
     "start": "instance the topological execution order starts from",
+    "direct_coupling": "direct mode's coupling: every_stage (reference) or macro_step",
 }
+#: direct mode's couplings (``coupling.direct``)
+DIRECT_COUPLINGS = ("every_stage", "macro_step")
 MASTER_DEFAULTS: dict[str, Any] = {
     "algorithm": "gauss-seidel",
     "macro_step": 0.02,
@@ -137,6 +140,7 @@ class MasterSettings:
     max_iterations: int = 10
     order: list[str] | None = None
     start: str | None = None
+    direct_coupling: str = "every_stage"
 
     def algorithm_options(self) -> dict[str, Any]:
         if self.algorithm != "iterative-gauss-seidel":
@@ -438,7 +442,12 @@ def _parse_master(ctx: _Context, table: dict[str, Any]) -> MasterSettings:
     start = m.get("start")
     if start is not None and not isinstance(start, str):
         raise ctx.error("master.start", start, "an instance name")
-    return MasterSettings(algorithm, h, end_time, interval, rtol, atol, iters, order, start)
+    coupling = m.get("direct_coupling", "every_stage")
+    if coupling not in DIRECT_COUPLINGS:
+        raise ctx.error("master.direct_coupling", coupling, "one of " + ", ".join(DIRECT_COUPLINGS))
+    return MasterSettings(
+        algorithm, h, end_time, interval, rtol, atol, iters, order, start, coupling
+    )
 
 
 def _steps_allowed(h: float) -> str:

@@ -1,13 +1,19 @@
-"""Direct mode: the same physics modules as the FMUs, in-process, integrated monolithically.
+"""Direct mode: the same physics modules as the FMUs, in-process, without FMI.
 
-No FMI and no macro step: the seabed and the structure are evaluated inside the ship's RK4
-integrator at every stage (``ShipModel.advance`` with a loads callable), and their
-path-dependent state (damage, soil loading history) is committed after every accepted
-internal sub-step. So this is the reference for the co-simulation's coupling error (it has
-only the integrator's error, controlled by the ship's ``max_internal_step``), not a copy of
-the macro-step scheme. It is not the fast path: about as fast as FMI on the rock cases, and
-slower on soft beds, where it evaluates the soil reaction at every RK stage
-(docs/performance.md section 6, docs/sweeps.md).
+Two couplings (``[master] direct_coupling``):
+
+- ``"every_stage"`` (the default): no macro step. The seabed and the structure are evaluated
+  inside the ship's RK4 integrator at every stage (``ShipModel.advance`` with a loads
+  callable), and their path-dependent state (damage, soil loading history) is committed after
+  every accepted internal sub-step. This is the reference for the co-simulation's coupling
+  error (it has only the integrator's error, controlled by the ship's ``max_internal_step``),
+  not a copy of the macro-step scheme; it evaluates the contact four times per sub-step, so
+  on soft beds it is the slow path (docs/performance.md).
+- ``"macro_step"``: the co-simulation's Gauss-Seidel scheme at the scenario's macro step,
+  called in-process: the ship advances over the step under the loads of the step's start,
+  then the seabed commits the new pose, then the structure. It makes the same calls with the
+  same numbers as the FMUs do under the master's ``gauss-seidel`` algorithm, so it gives the
+  same results bit for bit (tested), without the FMI layer's cost.
 
 The recorded columns carry the same names as the co-simulation's ("<instance>.<port>"), so
 summaries, plots and comparisons treat both alike.
@@ -23,6 +29,7 @@ from typing import Any
 import numpy as np
 from groundsim.fmus import model_cards
 from groundsim.fmus.common.variables import Variable, check_parameters
+from groundsim.fmus.seabed.model import outputs_by_name
 from groundsim.orchestrator.coupling import stop
 from groundsim.orchestrator.results.run_result import (
     COMPLETE,
@@ -33,6 +40,10 @@ from groundsim.orchestrator.results.run_result import (
 )
 
 _ZERO3 = (0.0, 0.0, 0.0)
+
+
+class DirectModeError(ValueError):
+    """A scenario the direct mode cannot run as written (refused before it starts)."""
 
 
 def _physics(model: str) -> tuple[type, tuple[Variable, ...]]:
@@ -106,10 +117,15 @@ class DirectSystem:
         self.seabed.start(self.ship.eta, self.ship.nu)
 
     # --- recording -------------------------------------------------------------------------
-    def output_values(self) -> dict[str, float]:
+    def output_values(self, seabed: Any | None = None) -> dict[str, float]:
+        """Every output by column name; ``seabed``: the seabed's outputs of its last commit
+        (the FMU's outputs), else they are evaluated at the ship's pose."""
         ship_name, seabed_name, structure_name = self.instance_names
         values = {f"{ship_name}.{k}": float(v) for k, v in self.ship.outputs().items()}
-        seabed_out = self.seabed.outputs(self.ship.eta, self.ship.nu)
+        if seabed is not None:
+            seabed_out = outputs_by_name(seabed, self.seabed.soil_work)
+        else:
+            seabed_out = self.seabed.outputs(self.ship.eta, self.ship.nu)
         values.update({f"{seabed_name}.{k}": float(v) for k, v in seabed_out.items()})
         if self.structure is not None:
             values.update(
@@ -161,6 +177,67 @@ def simulate(
     return time, {n: data[:rows, i] for i, n in enumerate(names)}, status, error
 
 
+def simulate_macro_step(
+    system: DirectSystem,
+    end_time: float,
+    macro_step: float,
+    output_interval: float,
+    controls: Callable[[float], tuple[float, float]],
+    progress: Callable[[float], None] | None = None,
+) -> tuple[np.ndarray, dict[str, np.ndarray], str, str | None]:
+    """The master's Gauss-Seidel loop (ship, then seabed, then structure) with the physics
+    called directly; returns what ``simulate`` returns. ``controls(t)`` is taken at the start
+    of every macro step, as the master evaluates its tables."""
+    n_steps = int(round(end_time / macro_step))
+    every = int(round(output_interval / macro_step))
+    ship, seabed, structure = system.ship, system.seabed, system.structure
+    # initialisation as the master's initial sweep: the seabed starts its history at the
+    # initial pose, the structure takes the seabed's outputs there (direct feedthrough)
+    s = seabed.start(ship.eta, ship.nu)
+    force: Any = _ZERO3
+    if structure is not None:
+        force = structure.force(s.penetration, s.contact_point, s.contact_velocity)
+    first = system.output_values(s)
+    names = list(first)
+    data = np.full((n_steps // every + 1, len(names)), np.nan)
+    data[0] = [first[n] for n in names]
+    rows, status, error = 1, COMPLETE, None
+    h = float(macro_step)
+    for n in range(n_steps):
+        t = n * h
+        if stop.REQUESTS:  # a signal asked to stop: keep the rows computed so far
+            status, error = INTERRUPTED, f"interrupted by {stop.reason()} at t = {t:g} s"
+            break
+        rudder, thrust = controls(t)
+        try:
+            loads = (
+                tuple(float(x) for x in force),
+                tuple(float(x) for x in s.contact_point),
+                tuple(float(x) for x in s.soil_force),
+                tuple(float(x) for x in s.soil_moment),
+            )
+            ship.advance(h, rudder, thrust, loads)
+            s = seabed.commit(ship.eta, ship.nu, h)
+            if structure is not None:
+                force = structure.force(s.penetration, s.contact_point, s.contact_velocity)
+                structure.update(s.penetration, s.contact_point, s.contact_velocity, h)
+            if (n + 1) % every:
+                continue
+            values = system.output_values(s)
+            row = [values[k] for k in names]
+            if not all(math.isfinite(x) for x in row):
+                raise FloatingPointError(f"non-finite output at t = {t + h:g} s")
+        except Exception as exc:  # keep what was computed, report the failure
+            status, error = INCOMPLETE, f"direct mode failed at t = {t:g} s: {exc}"
+            break
+        data[rows] = row
+        rows += 1
+        if progress is not None:
+            progress((n + 1) * h)
+    time = np.arange(rows) * (every * h)
+    return time, {k: data[:rows, i] for i, k in enumerate(names)}, status, error
+
+
 def _control_function(controls: Mapping[str, Any]) -> Callable[[float], tuple[float, float]]:
     """``controls(t) -> (rudder_angle, thrust_ratio)`` from the scenario's [controls]
     (a constant, or a (times, values) table interpolated linearly as the master does)."""
@@ -180,24 +257,42 @@ def run_direct(scenario: Any, progress: Callable[..., None] | None = None) -> An
     """Run a validated ``orchestrator.scenario.Scenario`` in direct mode -> ``RunResult``.
 
     Uses the scenario's ship, seabed and structure parameters (already complete and checked)
-    and its end time and output interval; the integration step is the ship's
-    ``max_internal_step``, not the macro step.
+    and its end time and output interval; with ``[master] direct_coupling = "every_stage"``
+    the integration step is the ship's ``max_internal_step``, not the macro step, with
+    ``"macro_step"`` the master's Gauss-Seidel loop at the macro step (module docstring).
     """
     import time as _time
 
     wall = _time.perf_counter()
     ship, seabed, structure = (scenario.role(r) for r in ("ship", "seabed", "structure"))
     if ship is None or seabed is None:
-        raise ValueError("direct mode needs a [ship] and a [seabed]")
+        raise DirectModeError("direct mode needs a [ship] and a [seabed]")
     extra = [s.name for s in scenario.fmus if s.role is None]
     if extra:
-        raise ValueError(
+        raise DirectModeError(
             "direct mode runs one ship, seabed and structure (docs/ports.md section 4) only; "
             f"this scenario adds {', '.join(extra)}: run it through FMI"
         )
+    changed = [f"adds {c}" for c in scenario.add_connections] + [
+        f"removes {c}" for c in scenario.remove_connections
+    ]
+    if changed or not scenario.default_wiring:
+        raise DirectModeError(
+            "direct mode couples the models as the default wiring does (docs/ports.md section "
+            "4); this scenario changes the connections ("
+            + ("; ".join(changed) or "no default wiring")
+            + "): run it through FMI"
+        )
+    m = scenario.master
+    default_order = [s.name for s in (ship, seabed, structure) if s is not None]
+    if m.direct_coupling == "macro_step" and m.order is not None and m.order != default_order:
+        raise DirectModeError(
+            f"direct_coupling = 'macro_step' runs the order {' -> '.join(default_order)}; "
+            f"this scenario's [master] order is {' -> '.join(m.order)}: run it through FMI"
+        )
     for spec in (ship, seabed, structure):
         if spec is not None and spec.fmu_path is not None:
-            raise ValueError(
+            raise DirectModeError(
                 f"direct mode needs groundsim's own models; {spec.name} is a foreign FMU "
                 f"({spec.fmu_path}): run it through FMI"
             )
@@ -208,13 +303,18 @@ def run_direct(scenario: Any, progress: Callable[..., None] | None = None) -> An
         structure.model if structure is not None else None,
         (ship.name, seabed.name, structure.name if structure is not None else None),
     )
-    m = scenario.master
     report = None
     if progress is not None:
         report = lambda t: progress(t, m.end_time)  # noqa: E731
-    time, columns, status, error = simulate(
-        system, m.end_time, m.output_interval, _control_function(scenario.controls), report
-    )
+    controls = _control_function(scenario.controls)
+    if m.direct_coupling == "macro_step":
+        time, columns, status, error = simulate_macro_step(
+            system, m.end_time, m.macro_step, m.output_interval, controls, report
+        )
+    else:
+        time, columns, status, error = simulate(
+            system, m.end_time, m.output_interval, controls, report
+        )
     return RunResult(
         timeseries=TimeSeries(time, columns),
         status=status,

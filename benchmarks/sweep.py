@@ -3,7 +3,8 @@ cost of one case through the FMI co-simulation versus the direct mode.
 
     python benchmarks/sweep.py [--sweep examples/sweep_rock.toml] [--cases 16] [--direct]
 
-Throughput is measured in the steady state: a LocalCluster of N worker processes (one thread
+The same cases are first run one after another in this process (warm), the reference of the
+sweep's per-case overhead. Throughput is measured in the steady state: a LocalCluster of N worker processes (one thread
 each) is started, every worker runs one warm-up case (FMU extraction, instantiation, imports),
 then the first ``--cases`` cases of the sweep are submitted at once and timed from submission
 to the last result. Cluster start-up is printed separately. The per-case cost is measured in
@@ -93,6 +94,21 @@ def cost_per_case(sweep: Sweep, direct: bool, repeats: int) -> float:
     return statistics.median(times)
 
 
+def in_process_cost(sweep: Sweep, n: int, direct: bool) -> float:
+    """Wall time [s] of the first ``n`` cases run one after another in this process, warm
+    (master reused), each exactly as a worker runs it (``execute_case``: scenario, run,
+    results files): the cost a sweep's scheduling and transfer add to is measured against
+    this sum of the same cases."""
+    tasks = _tasks(sweep, n, direct)
+    execute_case(tasks[0])  # warm-up: FMU load / imports
+    t = time.perf_counter()
+    for task in tasks:
+        record = execute_case(task)["record"]
+        if record["status"] != "complete":
+            raise RuntimeError(f"case {record['case_id']} failed: {record.get('error')}")
+    return time.perf_counter() - t
+
+
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--sweep", type=Path, default=ROOT / "examples" / "sweep_rock.toml")
@@ -115,6 +131,11 @@ def main() -> int:
         print(
             f"cost per case, direct mode       : {direct:.3f} s  (FMI / direct = {fmi / direct:.2f})"
         )
+    alone = in_process_cost(sweep, args.cases, args.direct)
+    print(
+        f"the same {args.cases} cases one after another in this process: {alone:.2f} s "
+        f"({alone / args.cases:.3f} s per case)"
+    )
     from groundsim.orchestrator.run import close_masters
 
     close_masters()
@@ -129,6 +150,11 @@ def main() -> int:
             "while running a case)"
         )
     print(f"speed-up 2 vs 1 workers: {rates[2] / rates[1]:.2f}")
+    per_case = 1.0 / rates[1]
+    print(
+        f"per-case overhead of the sweep (1 worker, steady state, against the same cases in "
+        f"one process): {100 * (per_case * args.cases / alone - 1.0):+.1f} %"
+    )
     print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     return 0
 

@@ -3,9 +3,11 @@ the same exported system, side by side on this machine.
 
     python benchmarks/whole_command.py [--repeat N] [--soft] [--baseline-python PY]
 
-Each row is one command in a process of its own, timed from start to exit (median of N runs
-after one warm-up run, which also fills the FMU build cache and the bytecode cache; the
-children run with ``PYTHONDONTWRITEBYTECODE`` unset, as on a user's machine):
+Each row is one command in a process of its own, timed from start to exit: median of N
+rounds after one warm-up run of each (which fills the FMU build cache and the bytecode
+cache), every round running every command once, so that a drift of the machine's speed hits
+all rows alike (the children run with ``PYTHONDONTWRITEBYTECODE`` unset, as on a user's
+machine):
 
 - ``groundsim run examples/rock_grounding.toml --no-plots`` (three FMUs, Gauss-Seidel);
 - the same with ``--direct`` (no FMI);
@@ -105,12 +107,6 @@ def timed(command: list[str], env: dict[str, str]) -> float:
     return wall
 
 
-def median_of(n: int, command: list[str], env: dict[str, str]) -> tuple[float, list[float]]:
-    timed(command, env)  # warm-up: build cache, bytecode, page cache
-    walls = [timed(command, env) for _ in range(n)]
-    return statistics.median(walls), walls
-
-
 def peak_kib(command: list[str], env: dict[str, str]) -> int:
     proc = subprocess.run(
         [sys.executable, "-c", PEAK, *command], capture_output=True, text=True, env=env
@@ -136,7 +132,7 @@ def main(argv: list[str] | None = None) -> int:
         f"machine: {platform.machine()}, {os.cpu_count()} cores, {platform.processor() or '?'}, "
         f"Python {platform.python_version()}, load average {os.getloadavg()[0]:.2f} at start"
     )
-    print(f"median of {args.repeat} runs after a warm-up; bytecode cache on\n")
+    print(f"median of {args.repeat} interleaved rounds after a warm-up; bytecode cache on\n")
 
     interpreters = [("now", sys.executable)]
     if args.baseline_python:
@@ -147,22 +143,11 @@ def main(argv: list[str] | None = None) -> int:
     ]
     if args.soft:
         cases.append(("soft test 1, FMI", [str(SOFT), "--no-plots"]))
-    results: dict[tuple[str, str], float] = {}
-    print(f"| command | {' | '.join(label for label, _ in interpreters)} |")
-    print(f"|---|{'---|' * len(interpreters)}")
+    commands: dict[tuple[str, str], list[str]] = {}
     for case, extra in cases:
-        cells = []
         for label, python in interpreters:
             out = work / f"{label}_{case.replace(' ', '_').replace(',', '')}"
-            command = [groundsim_of(python), "run", *extra, "--out", str(out)]
-            wall, _ = median_of(args.repeat, command, env)
-            results[(case, label)] = wall
-            cell = f"{wall:.3f} s"
-            if case.startswith("soft"):
-                cell += f", {peak_kib(command, env) / 1024:.0f} MiB"
-            cells.append(cell)
-        print(f"| `groundsim run` {case} | {' | '.join(cells)} |")
-
+            commands[(case, label)] = [groundsim_of(python), "run", *extra, "--out", str(out)]
     # libcosim on the same system, exported once
     osp = work / "osp"
     subprocess.run(
@@ -174,12 +159,33 @@ def main(argv: list[str] | None = None) -> int:
     from groundsim.orchestrator.scenario import load_scenario
 
     interval = load_scenario(ROCK).master.output_interval
-    libcosim, _ = median_of(
-        args.repeat, [sys.executable, "-c", LIBCOSIM, str(osp), repr(interval)], env
-    )
+    commands[("libcosim", "now")] = [sys.executable, "-c", LIBCOSIM, str(osp), repr(interval)]
+    # interleaved: every round runs each command once, so a drift of the machine's speed
+    # during the benchmark (seen here: x1.5 within minutes) hits all of them alike
+    for command in commands.values():
+        timed(command, env)  # warm-up: build cache, bytecode, page cache
+    walls: dict[tuple[str, str], list[float]] = {key: [] for key in commands}
+    for _ in range(args.repeat):
+        for key, command in commands.items():
+            walls[key].append(timed(command, env))
+    results = {key: statistics.median(w) for key, w in walls.items()}
+
+    print(f"| command | {' | '.join(label for label, _ in interpreters)} |")
+    print(f"|---|{'---|' * len(interpreters)}")
+    for case, _ in cases:
+        cells = []
+        for label, _ in interpreters:
+            cell = f"{results[(case, label)]:.3f} s"
+            if case.startswith("soft"):
+                cell += f", {peak_kib(commands[(case, label)], env) / 1024:.0f} MiB"
+            cells.append(cell)
+        print(f"| `groundsim run` {case} | {' | '.join(cells)} |")
+    libcosim = results[("libcosim", "now")]
     print(f"| libcosim, same exported system (`run_libcosim`) | {libcosim:.3f} s |")
     rock = results[("rock, FMI", "now")]
-    print(f"\nlibcosim / groundsim run (rock, FMI): {libcosim / rock:.2f}")
+    spread = walls[("rock, FMI", "now")]
+    print(f"\nrock, FMI, now: runs {', '.join(f'{w:.3f}' for w in spread)} s")
+    print(f"libcosim / groundsim run (rock, FMI): {libcosim / rock:.2f}")
     print(f"direct / FMI (rock): {results[('rock, --direct', 'now')] / rock:.2f}")
     if args.baseline_python:
         for case, _ in cases:

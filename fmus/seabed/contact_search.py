@@ -21,6 +21,7 @@ exactly.
 from __future__ import annotations
 
 import math
+import weakref
 from dataclasses import dataclass
 
 import numpy as np
@@ -119,11 +120,21 @@ class _Panels:
         return best_t, best_k
 
 
+_ALL_PANELS: weakref.WeakKeyDictionary[HullMesh, _Panels] = weakref.WeakKeyDictionary()
+
+
+def _all_panels(mesh: HullMesh) -> _Panels:
+    """Every panel of ``mesh`` as one set (kept per mesh: the references are called often)."""
+    panels = _ALL_PANELS.get(mesh)
+    if panels is None:
+        panels = _ALL_PANELS[mesh] = _Panels(_PanelTable(mesh), np.arange(mesh.n_triangles))
+    return panels
+
+
 def brute_force_ray(mesh: HullMesh, origin: np.ndarray, direction: np.ndarray) -> tuple[float, int]:
     """Nearest intersection of the ray ``origin + t direction`` (t >= 0) with any panel of
     ``mesh``: (t, panel index), or (inf, -1). Tests every panel (the reference)."""
-    panels = _Panels(_PanelTable(mesh), np.arange(mesh.n_triangles))
-    return panels.nearest(*map(float, origin), *map(float, direction))
+    return _all_panels(mesh).nearest(*map(float, origin), *map(float, direction))
 
 
 @dataclass(frozen=True)
@@ -312,5 +323,4 @@ def brute_force_contact(
     mesh: HullMesh, tip_body: tuple[float, float, float], down_body: tuple[float, float, float]
 ) -> ContactResult:
     """``ContactGrid.query`` done by testing every panel (the tests' reference)."""
-    panels = _Panels(_PanelTable(mesh), np.arange(mesh.n_triangles))
-    return vertical_contact(panels.nearest, tip_body, down_body, mesh.normals)
+    return vertical_contact(_all_panels(mesh).nearest, tip_body, down_body, mesh.normals)

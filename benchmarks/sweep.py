@@ -40,9 +40,12 @@ def throughput(sweep: Sweep, workers: int, n: int, direct: bool) -> tuple[float,
     """(cluster start-up [s], cases per second in the steady state, CPU share [-]: the
     workers' process CPU time over their wall time per case; below 1 when other processes
     take the cores)."""
+    import dask
     from distributed import Client, LocalCluster, wait
 
     t0 = time.perf_counter()
+    # as the sweep runner starts its own workers: without Dask's statistical profiler
+    dask.config.set({"distributed.worker.profile.enabled": False})
     cluster = LocalCluster(
         n_workers=workers,
         processes=True,

@@ -647,8 +647,14 @@ def _run_dask(
         raise SweepError("on Dask the runner must be given as 'package.module:function'")
     cluster = client = None
     # we retry ourselves: a task that kills its worker fails at once instead of being
-    # rescheduled (and killing) up to three times (applies to the embedded scheduler)
-    with dask.config.set({"distributed.scheduler.allowed-failures": 0}):
+    # rescheduled (and killing) up to three times (applies to the embedded scheduler).
+    # Our own workers run without Dask's statistical profiler: its thread samples the task's
+    # stack every 10 ms and took 8-9 % of a case's CPU time and wall time (measured per case
+    # against the task thread's own CPU time, docs/performance.md §9); a cluster started
+    # elsewhere (--scheduler) keeps its own configuration.
+    with dask.config.set(
+        {"distributed.scheduler.allowed-failures": 0, "distributed.worker.profile.enabled": False}
+    ):
         try:
             if scheduler is None:
                 n = workers or os.cpu_count() or 1

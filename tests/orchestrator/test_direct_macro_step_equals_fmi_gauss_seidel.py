@@ -56,6 +56,28 @@ def test_macro_step_coupling_reproduces_the_fmi_co_simulation_bit_for_bit(
     assert max(fmi.timeseries.columns["Seabed.penetration"]) > 0.0  # a real contact
 
 
+def test_macro_step_coupling_follows_control_tables_as_the_master_does() -> None:
+    # [controls] tables are evaluated at the start of every macro step by both; the master
+    # also records the table-driven inputs as columns, the direct mode only the outputs
+    scenario = load_scenario(EXAMPLES / "rock_grounding.toml").with_values(
+        {
+            "controls.thrust_ratio": [[0.0, 1.0], [10.0, 1.0], [12.0, 0.0]],
+            "controls.rudder_angle": [[0.0, 0.0], [5.0, 0.1], [20.0, -0.05]],
+            "master.end_time": 20.0,
+        }
+    )
+    fmi = run_scenario(scenario)
+    direct = run_scenario(
+        scenario.with_values({"master.direct_coupling": "macro_step"}), direct=True
+    )
+    assert fmi.complete and direct.complete, (fmi.error, direct.error)
+    inputs = {"ShipDynamics.rudder_angle", "ShipDynamics.thrust_ratio"}
+    assert set(fmi.timeseries.columns) - set(direct.timeseries.columns) == inputs
+    for name, values in direct.timeseries.columns.items():
+        np.testing.assert_array_equal(values, fmi.timeseries.columns[name], err_msg=name)
+    assert max(abs(direct.timeseries.columns["ShipDynamics.yaw"])) > 0.005  # the rudder acted
+
+
 def test_direct_mode_refuses_a_scenario_whose_connections_it_cannot_follow() -> None:
     # the model test removes the soil's surge force from the ship (a towing carriage):
     # the direct mode's fixed wiring would silently apply it

@@ -433,8 +433,11 @@ class SoftSeabed:
         # --- per-panel data, reordered by body-x strip (so strips are contiguous) ----------
         vertices = np.asarray(mesh.vertices, dtype=float)
         triangles = np.asarray(mesh.triangles)
-        corner = vertices[triangles]  # (m, 3, 3)
-        x_lo, x_hi = corner[:, :, 0].min(axis=1), corner[:, :, 0].max(axis=1)
+        # built without keeping copies that the evaluation does not read: on the examples'
+        # 600k-panel hull each (m, 3, 3) array is 41 MiB
+        x_corner = vertices[triangles, 0]  # (m, 3) body x of the corners
+        x_lo, x_hi = x_corner.min(axis=1), x_corner.max(axis=1)
+        del x_corner
         x_min, x_max = float(vertices[:, 0].min()), float(vertices[:, 0].max())
         strip = p["soil_strip_length"]
         if math.isnan(float(strip)):
@@ -448,26 +451,26 @@ class SoftSeabed:
         order = np.lexsort((np.asarray(mesh.centroids)[:, 2], strip_of))
         self.order = order  # internal index -> mesh panel index
         self.n_panels = len(order)
-        self.centroids = np.ascontiguousarray(np.asarray(mesh.centroids, dtype=float)[order])
+        centroids = np.asarray(mesh.centroids, dtype=float)[order]
         self.normals = np.ascontiguousarray(np.asarray(mesh.normals, dtype=float)[order])
         self.areas = np.ascontiguousarray(np.asarray(mesh.areas, dtype=float)[order])
-        self.cx, self.cy, self.cz = (np.ascontiguousarray(c) for c in self.centroids.T)
+        self.cx, self.cy, self.cz = (np.ascontiguousarray(c) for c in centroids.T)
         _, self.strip = np.unique(strip_of[order], return_inverse=True)
         self.strip = self.strip.astype(np.intp)
+        del strip_of
+        corner_sorted = vertices[triangles[order]]  # (m, 3, 3), internal order
         # cull blocks: runs of CULL_BLOCK consecutive panels with their body-frame bounding box
-        corner_sorted = corner[order]
-        #: corner offsets from the centroid, (m, 3, 3): the vertical extent of each panel
-        self.offsets = np.ascontiguousarray(
-            (corner_sorted - self.centroids[:, None, :]).reshape(-1, 9)
-        )  # columns x0 y0 z0 x1 y1 z1 x2 y2 z2
-        # centroid and corner-offset columns side by side: one gather per evaluate
-        self.panel_table = np.ascontiguousarray(
-            np.column_stack((self.cx, self.cy, self.cz, self.offsets))
-        )
         n_b = (self.n_panels + CULL_BLOCK - 1) // CULL_BLOCK
         starts = np.arange(n_b) * CULL_BLOCK
         lo = np.minimum.reduceat(corner_sorted.min(axis=1), starts, axis=0)
         hi = np.maximum.reduceat(corner_sorted.max(axis=1), starts, axis=0)
+        # centroid, then the corner offsets from it (x0 y0 z0 x1 y1 z1 x2 y2 z2: the vertical
+        # extent of each panel) side by side: one gather per evaluate
+        self.panel_table = np.empty((self.n_panels, 12))
+        self.panel_table[:, 0:3] = centroids
+        np.subtract(corner_sorted, centroids[:, None, :], out=corner_sorted)  # now the offsets
+        self.panel_table[:, 3:12] = corner_sorted.reshape(-1, 9)
+        del centroids, corner_sorted
         self.block_centre = 0.5 * (lo + hi)
         self.block_half = 0.5 * (hi - lo) * (1.0 + 1e-9) + 1e-9
         self.block_start = starts
@@ -488,6 +491,16 @@ class SoftSeabed:
         #: plastic offset U_p of each panel (internal order) of the bearing loading law [m]
         self.plastic = np.zeros(self.n_panels)
         self._bed_table = np.array(self.bed._normals)  # (3, 3) NED outward normals
+
+    @property
+    def centroids(self) -> np.ndarray:
+        """Panel centroids (internal order, body frame), (m, 3): a view of the panel table."""
+        return self.panel_table[:, 0:3]
+
+    @property
+    def offsets(self) -> np.ndarray:
+        """Corner offsets from the centroid (internal order), (m, 9): a view of the table."""
+        return self.panel_table[:, 3:12]
 
     # --- geometry of the contact --------------------------------------------------------
     def _gap_lower_bound(

@@ -1,6 +1,7 @@
 """The ``groundsim`` command line.
 
-    groundsim run SCENARIO [--out DIR] [--algorithm NAME] [--step H] [--direct] [--no-plots]
+    groundsim run SCENARIO [--out DIR] [--algorithm NAME] [--step H] [--direct]
+                  [--direct-coupling every_stage|macro_step] [--no-plots]
     groundsim plot RESULTS_DIR
     groundsim build-fmus --out DIR
     groundsim sweep SWEEP --out DIR [--workers N] ...     groundsim report DIR
@@ -95,6 +96,14 @@ def _parser() -> argparse.ArgumentParser:
         "multiple of it, else every step is recorded)",
     )
     r.add_argument("--direct", action="store_true", help="direct mode (no FMI)")
+    r.add_argument(
+        "--direct-coupling",
+        choices=("every_stage", "macro_step"),
+        default=None,
+        help="direct mode's coupling (implies --direct; overrides [master].direct_coupling): "
+        "every_stage = the coupling-free reference, macro_step = the co-simulation's "
+        "Gauss-Seidel results without FMI",
+    )
     r.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     pl = sub.add_parser("plot", help="(re)draw the plots of a results folder")
     pl.add_argument("results", type=Path)
@@ -111,6 +120,9 @@ class _UserError(Exception):
 
 def _cmd_run(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario)
+    if args.direct_coupling is not None:
+        args.direct = True
+        scenario = scenario.with_values({"master.direct_coupling": args.direct_coupling})
     out = args.out or Path("results") / args.scenario.stem
     result = run_scenario(
         scenario,
@@ -121,7 +133,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
         progress=True,
         plots=not args.no_plots,
     )
-    mode = "direct" if args.direct else f"FMI, {result.algorithm}"
+    mode = (
+        f"direct, {scenario.master.direct_coupling}" if args.direct else f"FMI, {result.algorithm}"
+    )
     print(
         f"{scenario.title}: {result.status} ({mode}, macro step {result.macro_step:g} s, "
         f"wall {result.wall_time:.2f} s)"

@@ -92,3 +92,22 @@ def test_an_unknown_direct_coupling_is_a_located_error() -> None:
         load_scenario(EXAMPLES / "rock_grounding.toml").with_values(
             {"master.direct_coupling": "monolithic"}
         )
+
+
+def test_cli_direct_coupling_flag_writes_the_fmi_summary(tmp_path: Path, capsys) -> None:
+    import json
+
+    from groundsim.orchestrator.cli import main
+
+    rock = str(EXAMPLES / "rock_grounding.toml")
+    assert main(["run", rock, "--no-plots", "--out", str(tmp_path / "fmi")]) == 0
+    direct = tmp_path / "direct"
+    assert (
+        main(["run", rock, "--no-plots", "--direct-coupling", "macro_step", "--out", str(direct)])
+        == 0
+    )
+    assert "direct, macro_step" in capsys.readouterr().out
+    assert (direct / "summary.json").read_bytes() == (
+        tmp_path / "fmi" / "summary.json"
+    ).read_bytes()
+    assert json.loads((direct / "run.json").read_text())["mode"] == "direct"

@@ -10,7 +10,8 @@ all rows alike (the children run with ``PYTHONDONTWRITEBYTECODE`` unset, as on a
 machine):
 
 - ``groundsim run examples/rock_grounding.toml --no-plots`` (three FMUs, Gauss-Seidel);
-- the same with ``--direct`` (no FMI);
+- the same with ``--direct`` (no FMI, the every-stage reference coupling) and with
+  ``--direct-coupling macro_step`` (the co-simulation's results without FMI);
 - libcosim (libcosimpy) loading and running the same system exported by
   ``groundsim export-osp``, recording every output at the scenario's output interval
   (``interop.osp.run_libcosim``), in its own process;
@@ -140,12 +141,20 @@ def main(argv: list[str] | None = None) -> int:
     cases = [
         ("rock, FMI", [str(ROCK), "--no-plots"]),
         ("rock, --direct", [str(ROCK), "--no-plots", "--direct"]),
+        (
+            "rock, --direct-coupling macro_step",
+            [str(ROCK), "--no-plots", "--direct-coupling", "macro_step"],
+        ),
     ]
+    #: rows an earlier checkout cannot run (its CLI has no such option)
+    new_only = {"rock, --direct-coupling macro_step"}
     if args.soft:
         cases.append(("soft test 1, FMI", [str(SOFT), "--no-plots"]))
     commands: dict[tuple[str, str], list[str]] = {}
     for case, extra in cases:
         for label, python in interpreters:
+            if label == "baseline" and case in new_only:
+                continue
             out = work / f"{label}_{case.replace(' ', '_').replace(',', '')}"
             commands[(case, label)] = [groundsim_of(python), "run", *extra, "--out", str(out)]
     # libcosim on the same system, exported once
@@ -175,6 +184,9 @@ def main(argv: list[str] | None = None) -> int:
     for case, _ in cases:
         cells = []
         for label, _ in interpreters:
+            if (case, label) not in results:
+                cells.append("n/a")
+                continue
             cell = f"{results[(case, label)]:.3f} s"
             if case.startswith("soft"):
                 cell += f", {peak_kib(commands[(case, label)], env) / 1024:.0f} MiB"
@@ -189,6 +201,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"direct / FMI (rock): {results[('rock, --direct', 'now')] / rock:.2f}")
     if args.baseline_python:
         for case, _ in cases:
+            if case in new_only:
+                continue
             before, now = results[(case, "baseline")], results[(case, "now")]
             print(f"baseline / now, {case}: {before / now:.2f}")
 

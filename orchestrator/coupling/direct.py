@@ -134,6 +134,14 @@ class DirectSystem:
         return values
 
 
+def _finite_row(values: Mapping[str, float], names: list[str], t: float) -> list[float]:
+    """The recorded row of ``values`` in column order; a non-finite value fails the run."""
+    row = [values[n] for n in names]
+    if not all(math.isfinite(x) for x in row):
+        raise FloatingPointError(f"non-finite output at t = {t:g} s")
+    return row
+
+
 def simulate(
     system: DirectSystem,
     end_time: float,
@@ -162,10 +170,7 @@ def simulate(
         rudder, thrust = controls(t)
         try:
             system.ship.advance(output_interval, rudder, thrust, system.loads, system.commit)
-            values = system.output_values()
-            row = [values[n] for n in names]
-            if not all(math.isfinite(x) for x in row):
-                raise FloatingPointError(f"non-finite output at t = {t + output_interval:g} s")
+            row = _finite_row(system.output_values(), names, t + output_interval)
         except Exception as exc:  # keep what was computed, report the failure
             status, error = INCOMPLETE, f"direct mode failed at t = {t:g} s: {exc}"
             break
@@ -223,10 +228,7 @@ def simulate_macro_step(
                 structure.update(s.penetration, s.contact_point, s.contact_velocity, h)
             if (n + 1) % every:
                 continue
-            values = system.output_values(s)
-            row = [values[k] for k in names]
-            if not all(math.isfinite(x) for x in row):
-                raise FloatingPointError(f"non-finite output at t = {t + h:g} s")
+            row = _finite_row(system.output_values(s), names, t + h)
         except Exception as exc:  # keep what was computed, report the failure
             status, error = INCOMPLETE, f"direct mode failed at t = {t:g} s: {exc}"
             break

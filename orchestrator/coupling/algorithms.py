@@ -2,7 +2,9 @@
 
 An algorithm advances the coupled system over one macro step ``[t, t + h]`` using the
 system's per-instance primitives (``set_inputs``, ``do_step``, ``get_outputs``, ``get_state``,
-``set_state``, ``free_state``, each one batched FMI call) in ``system.order``. A new algorithm
+``set_state``, ``free_state``, each one batched FMI call) in ``system.order``.
+``get_outputs`` reads the outputs that feed a connection; the master reads the others
+itself before it records a row. A new algorithm
 is a new subclass of ``CouplingAlgorithm`` registered in ``ALGORITHMS``.
 
 - ``GaussSeidel``: in execution order, each instance takes its inputs from the newest outputs

@@ -365,8 +365,11 @@ class Instance:
         #: the instance returned fmi2Fatal: it is never called again, not even to be freed
         self.fatal = False
         self.cs = file.model_description.coSimulation
-        # filled by Master._wire
+        # filled by Master._wire: every output get call, and the split of them into those
+        # holding a coupling signal (read after every step) and the rest (read when recorded)
         self.get_calls: list[tuple[Any, Any, int, Any]] = []
+        self.get_calls_coupled: list[tuple[Any, Any, int, Any]] = []
+        self.get_calls_recorded: list[tuple[Any, Any, int, Any]] = []
         self.set_calls: list[tuple[Any, Any, int, Any, np.ndarray, np.ndarray, np.ndarray]] = []
 
     # --- life cycle ------------------------------------------------------------------------
@@ -427,7 +430,16 @@ class Instance:
                 raise self.error("fmi2Set (inputs)", status)
 
     def get_outputs(self) -> None:
-        for getter, vrs, n, ptr in self.get_calls:
+        """Read the outputs that feed other instances (the coupling signals); a get call
+        without any (the Booleans nobody is connected to) waits for ``get_recorded``."""
+        for getter, vrs, n, ptr in self.get_calls_coupled:
+            status = getter(self.component, vrs, n, ptr)
+            if status > 1:
+                raise self.error("fmi2Get (outputs)", status)
+
+    def get_recorded(self) -> None:
+        """Read the outputs ``get_outputs`` leaves out: before a row is recorded."""
+        for getter, vrs, n, ptr in self.get_calls_recorded:
             status = getter(self.component, vrs, n, ptr)
             if status > 1:
                 raise self.error("fmi2Get (outputs)", status)
@@ -621,6 +633,8 @@ class Master:
 
         dbl_p = ctypes.POINTER(fmi2Real)
         int_p = ctypes.POINTER(fmi2Integer)
+        #: (instance, its get call, "real" | "int", first slot, slot count)
+        spans: list[tuple[Instance, tuple[Any, Any, int, Any], str, int, int]] = []
         for name, inst in self.instances.items():
             inst.get_calls = []
             reals = per_inst_real[name]
@@ -635,6 +649,7 @@ class Master:
                         view.ctypes.data_as(dbl_p),
                     )
                 )
+                spans.append((inst, inst.get_calls[-1], "real", lo, len(reals)))
             for t in _INT_TYPES:
                 ints = per_inst_int[name][t]
                 if ints:
@@ -648,6 +663,7 @@ class Master:
                             view.ctypes.data_as(int_p),
                         )
                     )
+                    spans.append((inst, inst.get_calls[-1], "int", lo, len(ints)))
         self._coupling_real = np.array(
             sorted(
                 {
@@ -668,6 +684,16 @@ class Master:
             ),
             dtype=np.intp,
         )
+        coupled = {
+            "real": set(self._coupling_real.tolist()),
+            "int": set(self._coupling_int.tolist()),
+        }
+        for inst in self.instances.values():
+            inst.get_calls_coupled, inst.get_calls_recorded = [], []
+        for inst, call, kind, lo, n in spans:
+            feeds = any(slot in coupled[kind] for slot in range(lo, lo + n))
+            (inst.get_calls_coupled if feeds else inst.get_calls_recorded).append(call)
+        self._recorded_only = [i for i in self.instances.values() if i.get_calls_recorded]
         self._table_targets: dict[tuple[str, str], int] = {}
         self._build_set_calls({})
 
@@ -856,6 +882,7 @@ class Master:
             n_ro, n_io = self.n_real_outputs, self.n_int_outputs
             step = algo.step
             stops = stop.REQUESTS
+            recorded_only = self._recorded_only
             for n in range(n_steps):
                 if stops:
                     raise KeyboardInterrupt
@@ -864,6 +891,8 @@ class Master:
                     real_signals[slot] = np.interp(t, tt, vv)
                 step(self, t, h)
                 if (n + 1) % every == 0:
+                    for inst in recorded_only:  # outputs no instance reads: only when recorded
+                        inst.get_recorded()
                     rec_real[rows] = real_signals[:n_ro]
                     rec_int[rows] = int_signals[:n_io]
                     for j, (_, tt, vv) in enumerate(table_slots):
@@ -967,6 +996,7 @@ class Master:
             inst.set_inputs()
             inst.call("exitInitializationMode", at_time=start_time)
             inst.get_outputs()
+            inst.get_recorded()
 
     def _mark_dirty(self) -> None:
         for inst in self.instances.values():

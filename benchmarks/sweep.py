@@ -36,10 +36,13 @@ def _tasks(sweep: Sweep, n: int, direct: bool) -> list[dict]:
     ]
 
 
-def throughput(sweep: Sweep, workers: int, n: int, direct: bool) -> tuple[float, float, float]:
+def throughput(
+    sweep: Sweep, workers: int, n: int, direct: bool
+) -> tuple[float, float, float, float]:
     """(cluster start-up [s], cases per second in the steady state, CPU share [-]: the
-    workers' process CPU time over their wall time per case; below 1 when other processes
-    take the cores)."""
+    workers' process CPU time over their wall time per case, below 1 when other processes
+    take the cores; the workers' process CPU time for the ``n`` cases [s], their own
+    threads included)."""
     import dask
     from distributed import Client, LocalCluster, wait
 
@@ -79,8 +82,9 @@ def throughput(sweep: Sweep, workers: int, n: int, direct: bool) -> tuple[float,
             f"  warning: {len(bad)} cases not complete, e.g. {bad[0]['case_id']}: {bad[0]['error']}"
         )
     records = [r["record"] for r in results]
-    share = sum(r["cpu_time"] for r in records) / sum(r["wall_time"] for r in records)
-    return startup, n / elapsed, share
+    cpu = sum(r["cpu_time"] for r in records)
+    share = cpu / sum(r["wall_time"] for r in records)
+    return startup, n / elapsed, share, cpu
 
 
 def cost_per_case(sweep: Sweep, direct: bool, repeats: int) -> float:
@@ -97,19 +101,19 @@ def cost_per_case(sweep: Sweep, direct: bool, repeats: int) -> float:
     return statistics.median(times)
 
 
-def in_process_cost(sweep: Sweep, n: int, direct: bool) -> float:
+def in_process_cost(sweep: Sweep, n: int, direct: bool) -> tuple[float, float]:
     """Wall time [s] of the first ``n`` cases run one after another in this process, warm
     (master reused), each exactly as a worker runs it (``execute_case``: scenario, run,
     results files): the cost a sweep's scheduling and transfer add to is measured against
-    this sum of the same cases."""
+    this sum of the same cases. Returns (wall time, this process's CPU time) [s]."""
     tasks = _tasks(sweep, n, direct)
     execute_case(tasks[0])  # warm-up: FMU load / imports
-    t = time.perf_counter()
+    t, cpu = time.perf_counter(), time.process_time()
     for task in tasks:
         record = execute_case(task)["record"]
         if record["status"] != "complete":
             raise RuntimeError(f"case {record['case_id']} failed: {record.get('error')}")
-    return time.perf_counter() - t
+    return time.perf_counter() - t, time.process_time() - cpu
 
 
 def main() -> int:
@@ -134,7 +138,7 @@ def main() -> int:
         print(
             f"cost per case, direct mode       : {direct:.3f} s  (FMI / direct = {fmi / direct:.2f})"
         )
-    alone = in_process_cost(sweep, args.cases, args.direct)
+    alone, alone_cpu = in_process_cost(sweep, args.cases, args.direct)
     print(
         f"the same {args.cases} cases one after another in this process: {alone:.2f} s "
         f"({alone / args.cases:.3f} s per case)"
@@ -143,9 +147,9 @@ def main() -> int:
 
     close_masters()
 
-    rates = {}
+    rates, cpus = {}, {}
     for workers in (1, 2):
-        startup, rate, share = throughput(sweep, workers, args.cases, args.direct)
+        startup, rate, share, cpus[workers] = throughput(sweep, workers, args.cases, args.direct)
         rates[workers] = rate
         print(
             f"{workers} worker(s): {rate:.2f} cases/s over {args.cases} cases "
@@ -157,6 +161,10 @@ def main() -> int:
     print(
         f"per-case overhead of the sweep (1 worker, steady state, against the same cases in "
         f"one process): {100 * (per_case * args.cases / alone - 1.0):+.1f} %"
+    )
+    print(
+        "the same in CPU time (the worker process, its own threads included, against this "
+        f"process; less sensitive to the machine's speed drift): {100 * (cpus[1] / alone_cpu - 1.0):+.1f} %"
     )
     print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     return 0

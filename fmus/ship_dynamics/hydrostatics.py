@@ -595,18 +595,9 @@ def restoring_load(
     Hot path: the mesh is not checked here (``hydrostatics`` is); for many calls on one mesh
     ``HullHydrostatics.restoring_load`` is faster (wet panels from a precomputed table).
     """
-    pose = _pose(pose)
-    r, _, _ = _balance(
-        np.asarray(vertices, dtype=float),
-        np.asarray(triangles, dtype=np.intp),
-        None,
-        pose,
-        np.asarray(g_centre, dtype=float),
-        float(mass),
-        rho,
-        False,
+    return HullHydrostatics.unprepared(vertices, triangles).restoring_load(
+        pose, g_centre, mass, rho, g
     )
-    return _generalised(r, pose, g)
 
 
 def restoring_potential(
@@ -623,17 +614,9 @@ def restoring_potential(
     ``restoring_load`` is its exact gradient; ShipDynamics' ``potential_energy`` would be this
     minus its value at eta = 0.
     """
-    _, _, potential = _balance(
-        np.asarray(vertices, dtype=float),
-        np.asarray(triangles, dtype=np.intp),
-        None,
-        _pose(pose),
-        np.asarray(g_centre, dtype=float),
-        float(mass),
-        rho,
-        False,
+    return HullHydrostatics.unprepared(vertices, triangles).restoring_potential(
+        pose, g_centre, mass, rho, g
     )
-    return g * potential
 
 
 def hydrostatic_stiffness(
@@ -650,17 +633,8 @@ def hydrostatic_stiffness(
     At an equilibrium at eta = 0 it is ShipDynamics' linear restoring block
     [[C33, 0, C35], [0, C44, 0], [C35, 0, C55]] (symmetric hull) with A_wl, x_F, GM of the mesh.
     """
-    pose = _pose(pose)
-    r, jac, _ = _balance(
-        *_checked_mesh(vertices, triangles),
-        None,
-        pose,
-        _g_centre(g_centre),
-        float(mass),
-        rho,
-        True,
-    )
-    return _stiffness(r, jac, pose, g)
+    hull = HullHydrostatics.unprepared(*_checked_mesh(vertices, triangles))
+    return hull.stiffness(pose, _g_centre(g_centre), mass, rho, g)
 
 
 class HullHydrostatics:
@@ -673,9 +647,20 @@ class HullHydrostatics:
 
     def __init__(self, vertices: np.ndarray, triangles: np.ndarray) -> None:
         self.vertices, self.triangles = _checked_mesh(vertices, triangles)
-        self.table = _panel_table(self.vertices, self.triangles)
+        self.table: np.ndarray | None = _panel_table(self.vertices, self.triangles)
         self.enclosed_volume = _enclosed_volume(self.vertices, self.triangles)
         self.z_keel = float(self.vertices[:, 2].max())
+
+    @classmethod
+    def unprepared(cls, vertices: np.ndarray, triangles: np.ndarray) -> HullHydrostatics:
+        """The mesh as given, neither checked nor tabulated: for the module functions' one-off
+        evaluations (every panel clipped; ``restoring_load``, ``restoring_potential``,
+        ``hydrostatic_stiffness``). Only the restoring methods may be called on it."""
+        hull = cls.__new__(cls)
+        hull.vertices = np.asarray(vertices, dtype=float)
+        hull.triangles = np.asarray(triangles, dtype=np.intp)
+        hull.table = None
+        return hull
 
     def properties(
         self,

@@ -134,12 +134,45 @@ class DirectSystem:
         return values
 
 
-def _finite_row(values: Mapping[str, float], names: list[str], t: float) -> list[float]:
-    """The recorded row of ``values`` in column order; a non-finite value fails the run."""
-    row = [values[n] for n in names]
-    if not all(math.isfinite(x) for x in row):
-        raise FloatingPointError(f"non-finite output at t = {t:g} s")
-    return row
+def _drive(
+    first: Mapping[str, float],
+    n_steps: int,
+    h: float,
+    every: int,
+    advance: Callable[[float], None],
+    record: Callable[[], Mapping[str, float]],
+    progress: Callable[[float], None] | None,
+) -> tuple[np.ndarray, dict[str, np.ndarray], str, str | None]:
+    """The recording loop of both couplings: ``advance(t)`` steps from t to t + ``h``; every
+    ``every``-th step ``record()`` gives a row. On a failure midway (status "incomplete") or a
+    stop request (status "interrupted") the rows computed so far are returned with the error
+    message, so nothing is lost. Returns (time, columns, status, error or None)."""
+    names = list(first)
+    data = np.full((n_steps // every + 1, len(names)), np.nan)
+    data[0] = [first[n] for n in names]
+    rows, status, error = 1, COMPLETE, None
+    for n in range(n_steps):
+        t = n * h
+        if stop.REQUESTS:  # a signal asked to stop: keep the rows computed so far
+            status, error = INTERRUPTED, f"interrupted by {stop.reason()} at t = {t:g} s"
+            break
+        try:
+            advance(t)
+            if (n + 1) % every:
+                continue
+            values = record()
+            row = [values[k] for k in names]
+            if not all(math.isfinite(x) for x in row):
+                raise FloatingPointError(f"non-finite output at t = {t + h:g} s")
+        except Exception as exc:  # keep what was computed, report the failure
+            status, error = INCOMPLETE, f"direct mode failed at t = {t:g} s: {exc}"
+            break
+        data[rows] = row
+        rows += 1
+        if progress is not None:
+            progress((n + 1) * h)
+    time = np.arange(rows) * (every * h)
+    return time, {k: data[:rows, i] for i, k in enumerate(names)}, status, error
 
 
 def simulate(
@@ -149,37 +182,18 @@ def simulate(
     controls: Callable[[float], tuple[float, float]],
     progress: Callable[[float], None] | None = None,
 ) -> tuple[np.ndarray, dict[str, np.ndarray], str, str | None]:
-    """Integrate to ``end_time``; returns (time, columns, status, error or None).
+    """Integrate to ``end_time`` with the every-stage coupling; returns (time, columns,
+    status, error or None), as ``_drive``. ``controls(t) -> (rudder_angle, thrust_ratio)`` is
+    held over each output interval."""
+    h = float(output_interval)
 
-    On a failure midway (status "incomplete") or a stop request (status "interrupted") the
-    rows computed so far are returned with the error message, so nothing is lost. ``controls(t) -> (rudder_angle, thrust_ratio)`` is held over each output
-    interval.
-    """
-    n_out = int(round(end_time / output_interval))
-    system.start()
-    first = system.output_values()
-    names = list(first)
-    data = np.full((n_out + 1, len(names)), np.nan)
-    data[0] = [first[n] for n in names]
-    rows, status, error = 1, COMPLETE, None
-    for k in range(n_out):
-        t = k * output_interval
-        if stop.REQUESTS:  # a signal asked to stop: keep the rows computed so far
-            status, error = INTERRUPTED, f"interrupted by {stop.reason()} at t = {t:g} s"
-            break
+    def advance(t: float) -> None:
         rudder, thrust = controls(t)
-        try:
-            system.ship.advance(output_interval, rudder, thrust, system.loads, system.commit)
-            row = _finite_row(system.output_values(), names, t + output_interval)
-        except Exception as exc:  # keep what was computed, report the failure
-            status, error = INCOMPLETE, f"direct mode failed at t = {t:g} s: {exc}"
-            break
-        data[rows] = row
-        rows += 1
-        if progress is not None:
-            progress((k + 1) * output_interval)
-    time = np.arange(rows) * output_interval
-    return time, {n: data[:rows, i] for i, n in enumerate(names)}, status, error
+        system.ship.advance(h, rudder, thrust, system.loads, system.commit)
+
+    system.start()
+    n_out = int(round(end_time / h))
+    return _drive(system.output_values(), n_out, h, 1, advance, system.output_values, progress)
 
 
 def simulate_macro_step(
@@ -193,8 +207,7 @@ def simulate_macro_step(
     """The master's Gauss-Seidel loop (ship, then seabed, then structure) with the physics
     called directly; returns what ``simulate`` returns. ``controls(t)`` is taken at the start
     of every macro step, as the master evaluates its tables."""
-    n_steps = int(round(end_time / macro_step))
-    every = int(round(output_interval / macro_step))
+    h = float(macro_step)
     ship, seabed, structure = system.ship, system.seabed, system.structure
     # initialisation as the master's initial sweep: the seabed starts its history at the
     # initial pose, the structure takes the seabed's outputs there (direct feedthrough)
@@ -202,42 +215,33 @@ def simulate_macro_step(
     force: Any = _ZERO3
     if structure is not None:
         force = structure.force(s.penetration, s.contact_point, s.contact_velocity)
-    first = system.output_values(s)
-    names = list(first)
-    data = np.full((n_steps // every + 1, len(names)), np.nan)
-    data[0] = [first[n] for n in names]
-    rows, status, error = 1, COMPLETE, None
-    h = float(macro_step)
-    for n in range(n_steps):
-        t = n * h
-        if stop.REQUESTS:  # a signal asked to stop: keep the rows computed so far
-            status, error = INTERRUPTED, f"interrupted by {stop.reason()} at t = {t:g} s"
-            break
+
+    def advance(t: float) -> None:
+        nonlocal s, force
         rudder, thrust = controls(t)
-        try:
-            loads = (
-                tuple(float(x) for x in force),
-                tuple(float(x) for x in s.contact_point),
-                tuple(float(x) for x in s.soil_force),
-                tuple(float(x) for x in s.soil_moment),
-            )
-            ship.advance(h, rudder, thrust, loads)
-            s = seabed.commit(ship.eta, ship.nu, h)
-            if structure is not None:
-                force = structure.force(s.penetration, s.contact_point, s.contact_velocity)
-                structure.update(s.penetration, s.contact_point, s.contact_velocity, h)
-            if (n + 1) % every:
-                continue
-            row = _finite_row(system.output_values(s), names, t + h)
-        except Exception as exc:  # keep what was computed, report the failure
-            status, error = INCOMPLETE, f"direct mode failed at t = {t:g} s: {exc}"
-            break
-        data[rows] = row
-        rows += 1
-        if progress is not None:
-            progress((n + 1) * h)
-    time = np.arange(rows) * (every * h)
-    return time, {k: data[:rows, i] for i, k in enumerate(names)}, status, error
+        loads = (
+            tuple(float(x) for x in force),
+            tuple(float(x) for x in s.contact_point),
+            tuple(float(x) for x in s.soil_force),
+            tuple(float(x) for x in s.soil_moment),
+        )
+        ship.advance(h, rudder, thrust, loads)
+        s = seabed.commit(ship.eta, ship.nu, h)
+        if structure is not None:
+            force = structure.force(s.penetration, s.contact_point, s.contact_velocity)
+            structure.update(s.penetration, s.contact_point, s.contact_velocity, h)
+
+    n_steps = int(round(end_time / h))
+    every = int(round(output_interval / h))
+    return _drive(
+        system.output_values(s),
+        n_steps,
+        h,
+        every,
+        advance,
+        lambda: system.output_values(s),
+        progress,
+    )
 
 
 def _control_function(controls: Mapping[str, Any]) -> Callable[[float], tuple[float, float]]:

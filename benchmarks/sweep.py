@@ -16,7 +16,6 @@ average and the CPU share the workers actually got are printed for that reason.
 from __future__ import annotations
 
 import argparse
-import logging
 import os
 import statistics
 import sys
@@ -24,7 +23,12 @@ import time
 from pathlib import Path
 
 from groundsim.orchestrator.sweeps.design import Sweep, load_sweep
-from groundsim.orchestrator.sweeps.runner import _task, default_runner, execute_case
+from groundsim.orchestrator.sweeps.runner import (
+    _task,
+    default_runner,
+    execute_case,
+    local_cluster,
+)
 from groundsim.orchestrator.sweeps.worker import CloseMastersPlugin
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -43,19 +47,10 @@ def throughput(
     workers' process CPU time over their wall time per case, below 1 when other processes
     take the cores; the workers' process CPU time for the ``n`` cases [s], their own
     threads included)."""
-    import dask
-    from distributed import Client, LocalCluster, wait
+    from distributed import Client, wait
 
     t0 = time.perf_counter()
-    # as the sweep runner starts its own workers: without Dask's statistical profiler
-    dask.config.set({"distributed.worker.profile.enabled": False})
-    cluster = LocalCluster(
-        n_workers=workers,
-        processes=True,
-        threads_per_worker=1,
-        dashboard_address=None,
-        silence_logs=logging.ERROR,
-    )
+    cluster = local_cluster(workers)  # the sweep runner's own workers
     client = Client(cluster)
     client.register_plugin(CloseMastersPlugin(), name=CloseMastersPlugin.name)
     startup = time.perf_counter() - t0

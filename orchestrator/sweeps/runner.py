@@ -628,6 +628,25 @@ class _DaskRun:
             self.client.cancel([f for _, _, _, f in self.flights.values()])
 
 
+def local_cluster(workers: int) -> Any:
+    """The Dask LocalCluster a sweep starts for itself: ``workers`` processes of one thread
+    each (FMUs share one interpreter per process), no dashboard, and no statistical profiler:
+    its thread samples the running task's stack every 10 ms and took 8-9 % of a case's CPU
+    and wall time (measured per case against the task thread's own CPU time,
+    docs/performance.md §9). A cluster started elsewhere (--scheduler) keeps its own."""
+    import dask
+    from distributed import LocalCluster
+
+    with dask.config.set({"distributed.worker.profile.enabled": False}):
+        return LocalCluster(
+            n_workers=workers,
+            processes=True,
+            threads_per_worker=1,
+            dashboard_address=None,
+            silence_logs=logging.ERROR,
+        )
+
+
 def _run_dask(
     sweep: Sweep,
     out: Path,
@@ -641,31 +660,19 @@ def _run_dask(
 ) -> tuple[int, bool]:
     """(attempts run, interrupted)."""
     import dask
-    from distributed import Client, LocalCluster
+    from distributed import Client
 
     if runner is not None and not isinstance(runner, str):
         raise SweepError("on Dask the runner must be given as 'package.module:function'")
     cluster = client = None
     # we retry ourselves: a task that kills its worker fails at once instead of being
-    # rescheduled (and killing) up to three times (applies to the embedded scheduler).
-    # Our own workers run without Dask's statistical profiler: its thread samples the task's
-    # stack every 10 ms and took 8-9 % of a case's CPU time and wall time (measured per case
-    # against the task thread's own CPU time, docs/performance.md §9); a cluster started
-    # elsewhere (--scheduler) keeps its own configuration.
-    with dask.config.set(
-        {"distributed.scheduler.allowed-failures": 0, "distributed.worker.profile.enabled": False}
-    ):
+    # rescheduled (and killing) up to three times (applies to the embedded scheduler)
+    with dask.config.set({"distributed.scheduler.allowed-failures": 0}):
         try:
             if scheduler is None:
                 n = workers or os.cpu_count() or 1
                 with _sigint_ignored():
-                    cluster = LocalCluster(
-                        n_workers=n,
-                        processes=True,
-                        threads_per_worker=1,
-                        dashboard_address=None,
-                        silence_logs=logging.ERROR,
-                    )
+                    cluster = local_cluster(n)
                     client = Client(cluster)
             else:
                 try:

@@ -24,13 +24,7 @@ import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import (
     FMU2Slave,
-    calloc,
-    fmi2CallbackAllocateMemoryTYPE,
-    fmi2CallbackFreeMemoryTYPE,
-    fmi2CallbackFunctions,
-    fmi2CallbackLoggerTYPE,
     fmi2FMUstate,
-    free,
 )
 from groundsim.fmus.common.fmi.fmu_base import (
     INITIALIZATION_MODE,
@@ -40,6 +34,7 @@ from groundsim.fmus.common.fmi.fmu_base import (
     settable_states,
 )
 from groundsim.fmus.common.variables import parameter, real_input, real_output
+from support.fmi_callbacks import collecting_callbacks
 
 OK, DISCARD, ERROR = 0, 2, 3
 H = 0.05
@@ -72,14 +67,7 @@ class Raw:
         md = read_model_description(str(path))
         self.vars = {v.name: v for v in md.modelVariables}
         self.log: list[tuple[int, str]] = []
-
-        def logger(env, instance, status, category, message):
-            self.log.append((status, message.decode()))
-
-        self._cb = fmi2CallbackFunctions()
-        self._cb.logger = fmi2CallbackLoggerTYPE(logger)
-        self._cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-        self._cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        self._cb = collecting_callbacks(lambda status, text: self.log.append((status, text)))
         self.slave = FMU2Slave(
             guid=md.guid,
             unzipDirectory=folder,

@@ -20,12 +20,6 @@ import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import (
     FMU2Slave,
-    calloc,
-    fmi2CallbackAllocateMemoryTYPE,
-    fmi2CallbackFreeMemoryTYPE,
-    fmi2CallbackFunctions,
-    fmi2CallbackLoggerTYPE,
-    free,
 )
 from groundsim.fmus import model_cards
 from groundsim.orchestrator.fmu_build import (
@@ -35,6 +29,7 @@ from groundsim.orchestrator.fmu_build import (
     fmu_sources,
 )
 from groundsim.orchestrator.fmu_checks import fmu_problems
+from support.fmi_callbacks import collecting_callbacks
 from support.toy_build import SLAVES, TOY_DIR
 
 FOLDERS = sorted(fmu_sources())
@@ -169,14 +164,7 @@ def heavy_ship_messages(path: str) -> list[list]:
     md = read_model_description(str(path))
     vr = {v.name: v.valueReference for v in md.modelVariables}
     messages: list[list] = []
-
-    def logger(env, instance, status, category, message):
-        messages.append([status, message.decode()])
-
-    callbacks = fmi2CallbackFunctions()
-    callbacks.logger = fmi2CallbackLoggerTYPE(logger)
-    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    callbacks = collecting_callbacks(lambda status, text: messages.append([status, text]))
     unzipped = extract(str(path))
     fmu = FMU2Slave(
         guid=md.guid,
@@ -184,7 +172,7 @@ def heavy_ship_messages(path: str) -> list[list]:
         modelIdentifier=md.coSimulation.modelIdentifier,
         instanceName="heavy",
     )
-    _FATAL.append((fmu, callbacks, logger))
+    _FATAL.append((fmu, callbacks))
     fmu.instantiate(callbacks=callbacks, loggingOn=True)
     fmu.setupExperiment(startTime=0.0)
     fmu.enterInitializationMode()

@@ -15,15 +15,10 @@ import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import (
     FMU2Slave,
-    calloc,
-    fmi2CallbackAllocateMemoryTYPE,
-    fmi2CallbackFreeMemoryTYPE,
-    fmi2CallbackFunctions,
-    fmi2CallbackLoggerTYPE,
-    free,
 )
 from groundsim.fmus.ship_dynamics.parameters import INPUTS, OUTPUT_NAMES, PARAMETERS
 from groundsim.orchestrator.fmu_checks import fmu_problems
+from support.fmi_callbacks import collecting_callbacks
 
 
 @pytest.fixture(scope="module")
@@ -45,14 +40,9 @@ class Instance:
         md = read_model_description(str(fmu_path))
         self.vr = {v.name: v.valueReference for v in md.modelVariables}
         self.messages: list[tuple[int, str]] = []
-
-        def logger(env, instance, status, category, message):
-            self.messages.append((status, message.decode()))
-
-        self._callbacks = fmi2CallbackFunctions()
-        self._callbacks.logger = fmi2CallbackLoggerTYPE(logger)
-        self._callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-        self._callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        self._callbacks = collecting_callbacks(
+            lambda status, text: self.messages.append((status, text))
+        )
         self.fmu = FMU2Slave(
             guid=md.guid,
             unzipDirectory=unzipped,

@@ -16,17 +16,13 @@ import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import (
     FMU2Slave,
-    calloc,
-    fmi2CallbackAllocateMemoryTYPE,
-    fmi2CallbackFreeMemoryTYPE,
-    fmi2CallbackFunctions,
-    fmi2CallbackLoggerTYPE,
-    free,
 )
 from groundsim.fmus.bottom_structure.model import BottomStructureModel
 from groundsim.fmus.bottom_structure.parameters import INPUT_NAMES, OUTPUT_NAMES
 from groundsim.fmus.tabulated_structure.model import TabulatedStructureModel
 from groundsim.orchestrator.fmu_checks import fmu_problems
+
+from support.fmi_callbacks import collecting_callbacks
 
 MODELS = {"bottom_structure": BottomStructureModel, "tabulated_structure": TabulatedStructureModel}
 NAMES = {"bottom_structure": "BottomStructure", "tabulated_structure": "TabulatedStructure"}
@@ -34,15 +30,8 @@ NAMES = {"bottom_structure": "BottomStructure", "tabulated_structure": "Tabulate
 MESSAGES: list[str] = []
 
 
-def _logger(env, instance, status, category, message):
-    MESSAGES.append(message.decode(errors="replace"))
-
-
 #: one callback structure for the module (fmpy's logger proxy keeps a global pointer)
-CALLBACKS = fmi2CallbackFunctions()
-CALLBACKS.logger = fmi2CallbackLoggerTYPE(_logger)
-CALLBACKS.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-CALLBACKS.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+CALLBACKS = collecting_callbacks(lambda status, text: MESSAGES.append(text))
 #: instances that returned fmi2Fatal may not be freed (FMI 2.0); kept until the process ends
 _FATAL: list = []
 

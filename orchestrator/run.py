@@ -63,8 +63,8 @@ def master_for(scenario: Scenario, fmu_paths: Mapping[str, Path]) -> Master:
     """A (cached) master for this scenario's system layout."""
     key = (
         tuple((name, str(Path(p).resolve())) for name, p in fmu_paths.items()),
-        tuple(scenario.add_connections),
-        tuple(scenario.remove_connections),
+        tuple(scenario.connections_to_add),
+        tuple(scenario.connections_to_remove),
         tuple(scenario.master.order or ()),
         scenario.master.start,
         scenario.default_wiring,
@@ -77,8 +77,8 @@ def master_for(scenario: Scenario, fmu_paths: Mapping[str, Path]) -> Master:
     master = Master(
         fmu_paths,
         prevalidated=[p for p in fmu_paths.values() if Path(p).resolve() in _BUILT],
-        add=scenario.add_connections,
-        remove=scenario.remove_connections,
+        add=scenario.connections_to_add,
+        remove=scenario.connections_to_remove,
         order=scenario.master.order,
         start=start,
         default_wiring=scenario.default_wiring,

@@ -34,7 +34,7 @@ from typing import Any
 
 from groundsim.fmus import model_cards
 from groundsim.fmus.common.hull import HULL_GEOMETRY_PARAMETERS
-from groundsim.fmus.common.ports import missing_ports
+from groundsim.fmus.common.ports import CONTACT_SLOTS, contact_slot_name, missing_ports
 from groundsim.fmus.common.rock_geometry import rock_shape
 from groundsim.fmus.common.variables import ParameterError, Variable
 from groundsim.orchestrator.archives import ArchiveError
@@ -45,6 +45,7 @@ from groundsim.orchestrator.coupling.connections import (
     CouplingError,
     Port,
 )
+from groundsim.orchestrator.coupling.contact_groups import BED_GROUP, group_wiring
 from groundsim.orchestrator.coupling.master import load_fmu_file
 from groundsim.orchestrator.coupling.time_grid import steps_per_output, whole_steps
 from groundsim.orchestrator.limits import environment_limit
@@ -170,9 +171,22 @@ class FmuSpec:
     variables: dict[str, Variable] = field(default_factory=dict, repr=False)
 
 
+@dataclass(frozen=True)
+class RockContact:
+    """One rock of ``[[seabed.rock]]``: its Seabed and structural instances and the ship's
+    contact slot they feed (``coupling.contact_groups``)."""
+
+    rock: int  #: 1-based position in [[seabed.rock]]
+    seabed: str  #: instance name of the rock's Seabed
+    structure: str  #: instance name of its structural model
+    slot: int  #: the ship's contact slot (``fmus.common.ports.contact_slot_name``)
+
+
 @dataclass
 class Scenario:
-    """A validated scenario. ``ship``/``seabed``/``structure`` are complete parameter dicts."""
+    """A validated scenario. ``ship``/``seabed``/``structure`` are complete parameter dicts
+    (of the first instance in each role: with several rocks, the first rock's or the soft
+    bed's)."""
 
     path: Path | None
     title: str
@@ -185,6 +199,22 @@ class Scenario:
     default_wiring: bool = True  #: [connections] default: start from the port-derived wiring
     #: the hydrostatics used, for run.json (``loading_condition``; None without a ship)
     hydrostatics: dict[str, Any] | None = None
+    #: the rocks of [[seabed.rock]] (empty for the single rock of the rock_* keys)
+    rocks: list[RockContact] = field(default_factory=list)
+    #: the wiring of several contacts (``coupling.contact_groups``), applied before the
+    #: scenario's own [connections]
+    contact_remove: list[str] = field(default_factory=list)
+    contact_add: list[str] = field(default_factory=list)
+
+    @property
+    def connections_to_remove(self) -> list[str]:
+        """Connections removed from the default wiring: the contacts' then [connections]'."""
+        return [*self.contact_remove, *self.remove_connections]
+
+    @property
+    def connections_to_add(self) -> list[str]:
+        """Connections added: the contacts' then [connections]'."""
+        return [*self.contact_add, *self.add_connections]
 
     def role(self, role: str) -> FmuSpec | None:
         for spec in self.fmus:
@@ -1091,20 +1121,28 @@ def _check_water_depth(ctx: _Context, specs: list[FmuSpec]) -> None:
             SHALLOW_WATER_MIN_DEPTH_RATIO,
             SHALLOW_WATER_MIN_DEPTH_RATIO,
         )
+    seabeds = [
+        s
+        for s in specs
+        if s.role == "seabed" and s.fmu_path is None and s.model == ROLE_MODELS["seabed"]
+    ]
+    for rock in seabeds:  # every rock: the first, or each of [[seabed.rock]]
+        if rock.complete.get("seabed_type") != "rock":
+            continue
+        tip = float(rock.complete["rock_depth"])
+        if tip > h:
+            where = f"{rock.section}.depth" if rock.section != "seabed" else "seabed.rock_depth"
+            raise ctx.error(
+                key,
+                h,
+                f"allowed >= {where} = {tip:g} m: the rock stands on the bed, so its tip is "
+                "no deeper than the water",
+            )
     seabed = next((s for s in specs if s.role == "seabed"), None)
     if seabed is None or seabed.fmu_path is not None or seabed.model != ROLE_MODELS["seabed"]:
         return
     bed = seabed.complete
-    if bed.get("seabed_type") == "rock":
-        tip = float(bed["rock_depth"])
-        if tip > h:
-            raise ctx.error(
-                key,
-                h,
-                f"allowed >= {seabed.section}.rock_depth = {tip:g} m: the rock stands on the "
-                "bed, so its tip is no deeper than the water",
-            )
-    elif bed.get("seabed_type") == "soft":
+    if bed.get("seabed_type") == "soft":
         lo, hi = _soft_bed_depths_under_ship(p, _soft_bed(bed))
         allowed_lo = lo * (1.0 - SOFT_BED_DEPTH_TOLERANCE)
         allowed_hi = hi * (1.0 + SOFT_BED_DEPTH_TOLERANCE)
@@ -1347,6 +1385,197 @@ def _apply_loading(
     return record
 
 
+#: the keys every [[seabed.rock]] table must give (its tip's position)
+ROCK_POSITION_KEYS = ("north", "east", "depth")
+
+
+def _rock_keys(seabed_variables: Mapping[str, Variable]) -> dict[str, str]:
+    """[[seabed.rock]] key -> Seabed parameter: each rock parameter without its prefix
+    (``north`` is ``rock_north``, ``shape`` is ``rock_shape``, ``tip_radius`` ...)."""
+    return {
+        name[len("rock_") :]: name
+        for name, v in seabed_variables.items()
+        if v.causality == "parameter" and name.startswith("rock_")
+    }
+
+
+def _expand_rocks(
+    ctx: _Context,
+    specs: list[FmuSpec],
+    tables: Any,
+    structure_table: Any,
+    variables: dict[str, dict[str, Variable]],
+) -> list[RockContact]:
+    """``[[seabed.rock]]``: one Seabed and one structural instance per rock (docs/theory.md
+    §6.8). A rock bed's first rock is the [seabed] instance itself and keeps the
+    [structure] instance; every other rock gets copies named ``<name>_rock<k>``. Under a soft
+    bed every rock gets its own rock Seabed, the first the [structure] instance. The rock_*
+    keys of [seabed] other than the position are every rock's defaults."""
+    from groundsim.fmus.seabed.parameters import HULL_PARAMETERS, ROCK_PARAMETERS
+
+    seabed = next((s for s in specs if s.role == "seabed"), None)
+    structure = next((s for s in specs if s.role == "structure"), None)
+    ship = next((s for s in specs if s.role == "ship"), None)
+    if seabed is None:  # pragma: no cover - the table came from [seabed]
+        return []
+    if not isinstance(tables, list) or not tables or not all(isinstance(t, dict) for t in tables):
+        raise ctx.error(
+            "seabed.rock",
+            tables,
+            "an array of tables [[seabed.rock]], each with north, east, depth",
+        )
+    if seabed.fmu_path is not None or seabed.model != ROLE_MODELS["seabed"]:
+        raise ctx.error(
+            "seabed.rock",
+            f"{len(tables)} rocks",
+            f"[[seabed.rock]] only with groundsim's {ROLE_MODELS['seabed']} (a foreign seabed "
+            "FMU has its own rocks)",
+        )
+    if len(tables) > CONTACT_SLOTS:
+        raise ctx.error(
+            "seabed.rock",
+            f"{len(tables)} rocks",
+            f"at most {CONTACT_SLOTS}: the ship has {CONTACT_SLOTS} contact slots, one per "
+            "rock's structural model (docs/ports.md section 2.1)",
+        )
+    positions = [f"rock_{k}" for k in ROCK_POSITION_KEYS]
+    shared = [k for k in positions if k in seabed.parameters]
+    if shared:
+        raise ScenarioError(
+            f"{ctx.where}: with [[seabed.rock]] each rock gives its own position: remove "
+            + ", ".join(f"seabed.{k}" for k in shared)
+        )
+    if structure is None:
+        raise ctx.error(
+            "structure.fmu",
+            "none",
+            'a structural model: each rock of [[seabed.rock]] needs one (fmu = "none" is for '
+            "a soft bed without rocks)",
+        )
+    soft = seabed.complete.get("seabed_type") == "soft"
+    seabed_vars = variables[seabed.name]
+    keys = _rock_keys(seabed_vars)
+    rock_bed_names = {v.name for v in HULL_PARAMETERS + ROCK_PARAMETERS}
+    given_structure = set(structure_table) if isinstance(structure_table, dict) else set()
+    shared_with_rock = []
+    if structure.fmu_path is None:  # what _copy_shared gave the structure from the seabed
+        ship_given = set(ship.complete) if ship is not None else set()
+        for name, var in structure.variables.items():
+            other = seabed_vars.get(name)
+            if (
+                var.causality == "parameter"
+                and other is not None
+                and other.causality == "parameter"
+                and other.unit == var.unit
+                and name not in given_structure
+                and name not in ship_given
+            ):
+                shared_with_rock.append(name)
+    contacts: list[RockContact] = []
+    for i, table in enumerate(tables):
+        section = f"seabed.rock[{i}]"
+        unknown = sorted(set(table) - set(keys))
+        if unknown:
+            raise ScenarioError(
+                f"{ctx.where}: unknown key(s) {', '.join(f'{section}.{k}' for k in unknown)}; "
+                f"allowed in [[seabed.rock]]: {', '.join(sorted(keys))}"
+            )
+        for key in ROCK_POSITION_KEYS:
+            if key not in table:
+                raise ctx.error(f"{section}.{key}", _MISSING, "every rock's tip position [m]")
+        values: dict[str, Any] = {}
+        for key, value in table.items():
+            var = seabed_vars[keys[key]]
+            value = _coerce(ctx, f"{section}.{key}", var, value)
+            if var.type == "String" and _is_file_key(keys[key]) and value:
+                resolved = ctx.resolve(value)
+                if not resolved.is_file():
+                    raise ctx.error(
+                        f"{section}.{key}", value, f"an existing file (looked at {resolved})"
+                    )
+                value = str(resolved)
+            _check_value(ctx, f"{section}.{key}", var, value)
+            values[keys[key]] = value
+        k = i + 1
+        if k == 1 and not soft:
+            rock_seabed = seabed
+            rock_seabed.parameters.update(values)
+        else:
+            rock_seabed = FmuSpec(
+                name=f"{seabed.name}_rock{k}",
+                model=seabed.model,
+                role="seabed",
+                section=section,
+                parameters={
+                    **{n: v for n, v in seabed.parameters.items() if n in rock_bed_names},
+                    "seabed_type": "rock",
+                    **values,
+                },
+                start_values=dict(seabed.start_values),
+                variables=seabed.variables,
+            )
+            specs.append(rock_seabed)
+            variables[rock_seabed.name] = seabed_vars
+        rock_seabed.complete = {
+            n: rock_seabed.parameters.get(n, v.start)
+            for n, v in seabed_vars.items()
+            if v.causality == "parameter"
+        }
+        if k == 1:
+            rock_structure = structure
+        else:
+            rock_structure = FmuSpec(
+                name=f"{structure.name}_rock{k}",
+                model=structure.model,
+                role="structure",
+                section=f"structure (rock {k})",
+                fmu_path=structure.fmu_path,
+                parameters=dict(structure.parameters),
+                start_values=dict(structure.start_values),
+                variables=structure.variables,
+            )
+            specs.append(rock_structure)
+            if structure.name in variables:
+                variables[rock_structure.name] = variables[structure.name]
+        for name in shared_with_rock:
+            rock_structure.parameters[name] = rock_seabed.complete[name]
+        rock_structure.complete = {
+            n: rock_structure.parameters.get(n, v.start)
+            for n, v in rock_structure.variables.items()
+            if v.causality == "parameter"
+        }
+        contacts.append(RockContact(k, rock_seabed.name, rock_structure.name, k))
+    if ship is not None:
+        missing = sorted(
+            contact_slot_name(f"contact_force_{c}", len(contacts))
+            for c in "xyz"
+            if contact_slot_name(f"contact_force_{c}", len(contacts)) not in ship.variables
+        )
+        if missing:
+            raise ctx.error(
+                "seabed.rock",
+                f"{len(contacts)} rocks",
+                f"as many contact slots on the ship: {ship.fmu_path or ship.model} has no input "
+                + ", ".join(missing),
+            )
+    return contacts
+
+
+def _contact_wiring(specs: list[FmuSpec], rocks: list[RockContact]) -> tuple[list[str], list[str]]:
+    """(remove, add) of the several-contact wiring (``coupling.contact_groups``); nothing for
+    a scenario without [[seabed.rock]]."""
+    if not rocks:
+        return [], []
+    groups = {}
+    for rock in rocks:
+        groups[rock.seabed] = groups[rock.structure] = rock.slot
+    bed = next(s for s in specs if s.role == "seabed")
+    groups.setdefault(bed.name, BED_GROUP)
+    graph = ConnectionGraph.default(_ports(specs))
+    remove, add = group_wiring(graph.connections, groups)
+    return [str(c) for c in remove], [str(c) for c in add]
+
+
 def parse_scenario(data: Mapping[str, Any], path: Path | str | None = None) -> Scenario:
     """Validate scenario ``data`` (a parsed TOML mapping); ``path`` names it in messages and
     anchors relative paths."""
@@ -1360,12 +1589,16 @@ def parse_scenario(data: Mapping[str, Any], path: Path | str | None = None) -> S
     master = _parse_master(ctx, data.get("master", {}))
     specs: list[FmuSpec] = []
     loading = _loading_keys(ctx, data)
+    rock_tables: Any = None  # [[seabed.rock]]
     for role in ("ship", "seabed", "structure"):
         if role not in data:
             continue
         table = data[role]
         if role == "ship" and isinstance(table, dict):
             table = {k: v for k, v in table.items() if k not in LOADING_KEYS}
+        if role == "seabed" and isinstance(table, dict) and "rock" in table:
+            rock_tables = table["rock"]
+            table = {k: v for k, v in table.items() if k != "rock"}
         spec = _parse_fmu_section(ctx, table, role, role, ROLE_MODELS[role])
         if spec is not None:
             specs.append(spec)
@@ -1393,6 +1626,16 @@ def parse_scenario(data: Mapping[str, Any], path: Path | str | None = None) -> S
         if s.fmu_path is None:
             variables[s.name] = model_variables(s.model)
     _copy_shared(specs, variables)
+    rocks: list[RockContact] = []
+    if rock_tables is not None:
+        rocks = _expand_rocks(ctx, specs, rock_tables, data.get("structure"), variables)
+        names = [s.name for s in specs]
+        dupes = sorted({n for n in names if names.count(n) > 1})
+        if dupes:
+            raise ScenarioError(
+                f"{ctx.where}: instance name(s) {', '.join(dupes)} of [[seabed.rock]] are taken "
+                "by another instance; rename it"
+            )
     _check_system(ctx, data, specs)
     _check_roles(ctx, specs)
     _share_hull(ctx, specs)
@@ -1416,7 +1659,8 @@ def parse_scenario(data: Mapping[str, Any], path: Path | str | None = None) -> S
             raise ctx.error(f"connections.{key}", value, 'a list of "A.output -> B.input" strings')
         for text in value:
             _check_connection_text(ctx, f"connections.{key}", text, names)
-    _check_graph(ctx, specs, add, remove, default_wiring)
+    contact_remove, contact_add = _contact_wiring(specs, rocks) if default_wiring else ([], [])
+    _check_graph(ctx, specs, contact_add + list(add), contact_remove + list(remove), default_wiring)
     if master.order is not None and sorted(master.order) != sorted(names):
         raise ctx.error(
             "master.order", master.order, "every instance exactly once: " + ", ".join(names)
@@ -1438,14 +1682,15 @@ def parse_scenario(data: Mapping[str, Any], path: Path | str | None = None) -> S
         data,
         default_wiring,
         hydrostatics,
+        rocks,
+        contact_remove,
+        contact_add,
     )
 
 
-def _check_graph(
-    ctx: _Context, specs: list[FmuSpec], add: list[str], remove: list[str], default: bool
-) -> None:
-    """Build the connection graph from the ports now, so wiring errors stop the run early."""
-    ports = {
+def _ports(specs: list[FmuSpec]) -> dict[str, list[Port]]:
+    """Every instance's inputs and outputs as ``Port``s, in declaration order."""
+    return {
         s.name: [
             Port(s.name, v.name, v.causality, v.type, v.unit if v.type == "Real" else "")
             for v in s.variables.values()
@@ -1453,6 +1698,13 @@ def _check_graph(
         ]
         for s in specs
     }
+
+
+def _check_graph(
+    ctx: _Context, specs: list[FmuSpec], add: list[str], remove: list[str], default: bool
+) -> None:
+    """Build the connection graph from the ports now, so wiring errors stop the run early."""
+    ports = _ports(specs)
     graph = ConnectionGraph.default(ports) if default else ConnectionGraph(ports)
     try:
         for c in remove:

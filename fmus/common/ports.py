@@ -39,6 +39,44 @@ def pose_inputs() -> tuple[Variable, ...]:
     return tuple(real_input(n, u, f"{d}, from ShipDynamics") for n, u, d in POSE_PORTS)
 
 
+#: contacts the ship takes at once: one structural model per rock, each feeding one slot of
+#: contact inputs (docs/theory.md §6.8). Slot 1 is ``contact_force_<c>`` / ``contact_point_<c>``;
+#: slot k >= 2 the same names with the suffix ``_k``. A fixed number because an FMI 2.0
+#: modelDescription is fixed; unused slots stay at their start value 0 and cost the ship a
+#: zero test each per step.
+CONTACT_SLOTS = 8
+#: the per-contact inputs of the ship: (stem, unit, description); stem + "_x" etc.
+CONTACT_INPUT_STEMS: tuple[tuple[str, str, str], ...] = (
+    ("contact_force", "N", "contact force on the hull"),
+    ("contact_point", "m", "point of application of the contact force"),
+)
+
+
+def contact_slot_name(name: str, slot: int) -> str:
+    """The ship input of contact ``slot`` (1-based) for a slot-1 name: ``contact_force_x`` of
+    slot 3 is ``contact_force_x_3``."""
+    if not 1 <= slot <= CONTACT_SLOTS:
+        raise ValueError(f"contact slot {slot} is outside 1..{CONTACT_SLOTS}")
+    return name if slot == 1 else f"{name}_{slot}"
+
+
+def contact_slot_inputs() -> tuple[Variable, ...]:
+    """The ship's inputs of contact slots 2..CONTACT_SLOTS (slot 1's are among its first
+    inputs, unchanged): per slot force x, y, z then point x, y, z, body frame."""
+    out = []
+    for k in range(2, CONTACT_SLOTS + 1):
+        for stem, unit, text in CONTACT_INPUT_STEMS:
+            for c in ("x", "y", "z"):
+                out.append(
+                    real_input(
+                        contact_slot_name(f"{stem}_{c}", k),
+                        unit,
+                        f"{text} of contact {k} (a second structural model, say), body {c}",
+                    )
+                )
+    return tuple(out)
+
+
 _VELOCITY = "velocity of the hull material point at the contact relative to the seabed"
 
 #: inputs of every structural FMU (BottomStructure, TabulatedStructure, a user's own)

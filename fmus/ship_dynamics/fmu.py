@@ -9,7 +9,7 @@ from pythonfmu.enums import Fmi2Status
 from ..common.fmi.fmu_base import GroundsimSlave
 from .model import ShipModel, ship_model
 from .model_card import CARD
-from .parameters import INPUTS, OUTPUT_NAMES, VARIABLES
+from .parameters import CONTACT_SLOT_INPUTS, INPUTS, OUTPUT_NAMES, VARIABLES
 
 
 class ShipDynamics(GroundsimSlave):
@@ -30,6 +30,9 @@ class ShipDynamics(GroundsimSlave):
         super().__init__(**kwargs)
         self._in = self.refs(*(v.name for v in INPUTS))
         self._out = self.refs(*OUTPUT_NAMES)
+        slots = self.refs(*(v.name for v in CONTACT_SLOT_INPUTS))
+        #: value references of contact slots 2..: (fx, fy, fz, px, py, pz) per slot
+        self._slots = tuple(tuple(slots[j : j + 6]) for j in range(0, len(slots), 6))
 
     def create_model(self, parameters: dict[str, Any]) -> ShipModel:
         model = ship_model(parameters)
@@ -51,6 +54,13 @@ class ShipDynamics(GroundsimSlave):
             (v[i[6]], v[i[7]], v[i[8]]),
             (v[i[9]], v[i[10]], v[i[11]]),
         )
+        further = [
+            ((v[a], v[b], v[c]), (v[d], v[e], v[f]))
+            for a, b, c, d, e, f in self._slots
+            if v[a] or v[b] or v[c]  # an unused slot holds its start value 0
+        ]
+        if further:
+            loads = (*loads, further)
         self.model.advance(step_size, v[i[12]], v[i[13]], loads)
         for ref, x in zip(self._out, self.model.output_values()):
             v[ref] = x

@@ -41,7 +41,9 @@ from .hydrodynamics import (
 )
 from .parameters import OUTPUT_NAMES
 
-Loads = tuple[Sequence[float], Sequence[float], Sequence[float], Sequence[float]]
+#: (contact_force, contact_point, external_force, external_moment), body frame, optionally
+#: followed by the further contacts as a sequence of (force, point) pairs
+Loads = tuple[Sequence[Any], ...]
 LoadsFunction = Callable[[np.ndarray, np.ndarray], Loads]
 SubstepCallback = Callable[[np.ndarray, np.ndarray, float], None]
 
@@ -271,7 +273,7 @@ class ShipModel:
         """Advance by ``duration`` s with RK4 sub-steps <= max_internal_step.
 
         ``loads``: (contact_force, contact_point, external_force, external_moment), body frame,
-        held constant; or a callable ``loads(eta, nu)`` returning that tuple, evaluated at
+        optionally followed by the further contacts' ((force, point), ...), held constant; or a callable ``loads(eta, nu)`` returning that tuple, evaluated at
         every RK stage. ``on_substep(eta, nu, h)`` is called after each sub-step.
         """
         if not duration > 0.0:
@@ -680,16 +682,34 @@ def _quadratic(mat: tuple, a: float, b: float, c: float) -> float:
 
 
 def _flatten_constant(loads: Loads) -> tuple[float, ...]:
-    """(F_c, M_c = r_c x F_c, F_ext, M_ext) as 12 floats."""
-    (fx, fy, fz), (rx, ry, rz), fe, me = loads
+    """(F_c, M_c = r_c x F_c, F_ext, M_ext) as 12 floats. A fifth entry of ``loads``, the
+    further contacts as (force, point) pairs, adds each to F_c and its r x F to M_c: the ship
+    integrates the resultant contact wrench, whose power F_c . v + M_c . omega is the sum of
+    the contacts' powers."""
+    (fx, fy, fz), (rx, ry, rz), fe, me, *further = loads
     fx, fy, fz, rx, ry, rz = float(fx), float(fy), float(fz), float(rx), float(ry), float(rz)
+    mx, my, mz = ry * fz - rz * fy, rz * fx - rx * fz, rx * fy - ry * fx
+    if further:
+        for (gx, gy, gz), (sx, sy, sz) in further[0]:
+            gx, gy, gz, sx, sy, sz = (
+                float(gx),
+                float(gy),
+                float(gz),
+                float(sx),
+                float(sy),
+                float(sz),
+            )
+            fx, fy, fz = fx + gx, fy + gy, fz + gz
+            mx += sy * gz - sz * gy
+            my += sz * gx - sx * gz
+            mz += sx * gy - sy * gx
     return (
         fx,
         fy,
         fz,
-        ry * fz - rz * fy,
-        rz * fx - rx * fz,
-        rx * fy - ry * fx,
+        mx,
+        my,
+        mz,
         float(fe[0]),
         float(fe[1]),
         float(fe[2]),

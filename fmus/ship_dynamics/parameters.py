@@ -16,7 +16,7 @@ from typing import Any
 
 from ..common.constants import SEAWATER_DENSITY
 from ..common.hull import HULL_GEOMETRY_PARAMETERS
-from ..common.ports import pose_outputs
+from ..common.ports import contact_slot_inputs, pose_outputs
 from ..common.variables import (
     SHIP_BREADTH_MAX,
     SHIP_DRAUGHT_MAX,
@@ -483,6 +483,10 @@ OUTPUTS: tuple[Variable, ...] = (
     real_output("external_work", "J", "work of the external force and moment since t = 0"),
 )
 
-VARIABLES: tuple[Variable, ...] = PARAMETERS + INPUTS + OUTPUTS
+#: contact slots 2.. (``fmus.common.ports.CONTACT_SLOTS``): after the outputs, so that every
+#: earlier variable keeps its value reference
+CONTACT_SLOT_INPUTS: tuple[Variable, ...] = contact_slot_inputs()
+
+VARIABLES: tuple[Variable, ...] = PARAMETERS + INPUTS + OUTPUTS + CONTACT_SLOT_INPUTS
 
 assert tuple(v.name for v in OUTPUTS) == OUTPUT_NAMES

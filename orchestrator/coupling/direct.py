@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -60,13 +60,26 @@ def output_names(variables: tuple[Variable, ...]) -> list[str]:
 
 
 @dataclass
+class Contact:
+    """A further rock's seabed and structure (``[[seabed.rock]]`` beyond the first): it feeds
+    the ship's contact slot of its number."""
+
+    seabed: Any
+    structure: Any
+    seabed_name: str
+    structure_name: str
+
+
+@dataclass
 class DirectSystem:
-    """The three physics models wired as docs/ports.md section 4 shows, without FMI."""
+    """The three physics models wired as docs/ports.md section 4 shows, without FMI;
+    ``contacts``: the further rocks' seabed-structure pairs (``coupling.contact_groups``)."""
 
     ship: Any
     seabed: Any
     structure: Any | None
     instance_names: tuple[str, str, str | None] = ("ShipDynamics", "Seabed", "BottomStructure")
+    contacts: list[Contact] = field(default_factory=list)
 
     @classmethod
     def from_parameters(
@@ -107,21 +120,36 @@ class DirectSystem:
         force = _ZERO3
         if self.structure is not None:
             force = self.structure.force(s.penetration, s.contact_point, s.contact_velocity)
-        return force, s.contact_point, s.soil_force, s.soil_moment
+        if not self.contacts:
+            return force, s.contact_point, s.soil_force, s.soil_moment
+        pairs = []
+        for c in self.contacts:
+            r = c.seabed.evaluate(eta, nu)
+            f = c.structure.force(r.penetration, r.contact_point, r.contact_velocity)
+            pairs.append((f, r.contact_point))
+        return slot_loads(self.structure is not None, force, s, pairs)
 
     def commit(self, eta: np.ndarray, nu: np.ndarray, h: float) -> None:
         s = self.seabed.commit(eta, nu, h)  # outputs at the accepted end-of-step pose
         if self.structure is not None:
             self.structure.update(s.penetration, s.contact_point, s.contact_velocity, h)
+        for c in self.contacts:
+            r = c.seabed.commit(eta, nu, h)
+            c.structure.update(r.penetration, r.contact_point, r.contact_velocity, h)
 
     def start(self) -> None:
-        """Begin the seabed's history at the initial pose (as the FMU does at initialisation)."""
+        """Begin the seabeds' history at the initial pose (as the FMU does at initialisation)."""
         self.seabed.start(self.ship.eta, self.ship.nu)
+        for c in self.contacts:
+            c.seabed.start(self.ship.eta, self.ship.nu)
 
     # --- recording -------------------------------------------------------------------------
-    def output_values(self, seabed: Any | None = None) -> dict[str, float]:
-        """Every output by column name; ``seabed``: the seabed's outputs of its last commit
-        (the FMU's outputs), else they are evaluated at the ship's pose."""
+    def output_values(
+        self, seabed: Any | None = None, further_outputs: list[Any] | None = None
+    ) -> dict[str, float]:
+        """Every output by column name; ``seabed`` (and ``further_outputs``, the further
+        rocks' seabeds): the outputs of their last commit (the FMUs' outputs), else they are
+        evaluated at the ship's pose."""
         ship_name, seabed_name, structure_name = self.instance_names
         values = {f"{ship_name}.{k}": float(v) for k, v in self.ship.outputs().items()}
         if seabed is not None:
@@ -133,7 +161,47 @@ class DirectSystem:
             values.update(
                 {f"{structure_name}.{k}": float(v) for k, v in self.structure.outputs().items()}
             )
+        for i, c in enumerate(self.contacts):
+            if further_outputs is not None:
+                out = outputs_by_name(further_outputs[i], c.seabed.soil_work)
+            else:
+                out = c.seabed.outputs(self.ship.eta, self.ship.nu)
+            values.update({f"{c.seabed_name}.{k}": float(v) for k, v in out.items()})
+            values.update(
+                {f"{c.structure_name}.{k}": float(v) for k, v in c.structure.outputs().items()}
+            )
         return values
+
+
+def slot_loads(has_structure: bool, force: Any, bed: Any, pairs: list[tuple[Any, Any]]) -> tuple:
+    """The ship's loads with further contacts, slot by slot as the FMUs are wired: a rock bed's
+    own seabed and structure take slot 1 and ``pairs`` (force, point) slots 2..; under a soft
+    bed (no structure of its own) the first pair takes slot 1 and the bed gives the soil
+    reaction only."""
+    if not has_structure:
+        force, point = pairs[0]
+        pairs = pairs[1:]
+    else:
+        point = bed.contact_point
+    first = (
+        tuple(float(x) for x in force),
+        tuple(float(x) for x in point),
+        tuple(float(x) for x in bed.soil_force),
+        tuple(float(x) for x in bed.soil_moment),
+    )
+    more = further_contacts(pairs)
+    return (*first, more) if more else first
+
+
+def further_contacts(pairs: list[tuple[Any, Any]]) -> list[tuple[tuple, tuple]]:
+    """The ship's further-contact loads from (force, point) pairs, as its FMU reads its
+    contact slots: a slot whose force is zero is skipped (so both give the same sums)."""
+    out = []
+    for force, point in pairs:
+        fx, fy, fz = (float(x) for x in force)
+        if fx or fy or fz:
+            out.append(((fx, fy, fz), tuple(float(x) for x in point)))
+    return out
 
 
 def _drive(
@@ -217,31 +285,45 @@ def simulate_macro_step(
     force: Any = _ZERO3
     if structure is not None:
         force = structure.force(s.penetration, s.contact_point, s.contact_velocity)
+    contacts = system.contacts
+    further = [c.seabed.start(ship.eta, ship.nu) for c in contacts]
+    further_force = [
+        c.structure.force(r.penetration, r.contact_point, r.contact_velocity)
+        for c, r in zip(contacts, further)
+    ]
 
     def advance(t: float) -> None:
         nonlocal s, force
         rudder, thrust = controls(t)
-        loads = (
-            tuple(float(x) for x in force),
-            tuple(float(x) for x in s.contact_point),
-            tuple(float(x) for x in s.soil_force),
-            tuple(float(x) for x in s.soil_moment),
-        )
+        if contacts:
+            pairs = [(f, r.contact_point) for f, r in zip(further_force, further)]
+            loads = slot_loads(structure is not None, force, s, pairs)
+        else:
+            loads = (
+                tuple(float(x) for x in force),
+                tuple(float(x) for x in s.contact_point),
+                tuple(float(x) for x in s.soil_force),
+                tuple(float(x) for x in s.soil_moment),
+            )
         ship.advance(h, rudder, thrust, loads)
         s = seabed.commit(ship.eta, ship.nu, h)
         if structure is not None:
             force = structure.force(s.penetration, s.contact_point, s.contact_velocity)
             structure.update(s.penetration, s.contact_point, s.contact_velocity, h)
+        for i, c in enumerate(contacts):
+            r = further[i] = c.seabed.commit(ship.eta, ship.nu, h)
+            further_force[i] = c.structure.force(r.penetration, r.contact_point, r.contact_velocity)
+            c.structure.update(r.penetration, r.contact_point, r.contact_velocity, h)
 
     n_steps = int(round(end_time / h))
     every = int(round(output_interval / h))
     return _drive(
-        system.output_values(s),
+        system.output_values(s, further),
         n_steps,
         h,
         every,
         advance,
-        lambda: system.output_values(s),
+        lambda: system.output_values(s, further),
         progress,
     )
 
@@ -304,13 +386,40 @@ def run_direct(scenario: Any, progress: Callable[..., None] | None = None) -> An
                 f"direct mode needs groundsim's own models; {spec.name} is a foreign FMU "
                 f"({spec.fmu_path}): run it through FMI"
             )
+    rocks = list(getattr(scenario, "rocks", []))
+    if rocks and m.order is not None:
+        raise DirectModeError(
+            "direct mode runs several rocks in the default order; this scenario gives a "
+            f"[master] order ({' -> '.join(m.order)}): run it through FMI"
+        )
+    own_structure = structure
+    if rocks and rocks[0].seabed != seabed.name:
+        own_structure = None  # a soft bed under rocks: the first rock takes slot 1
     system = DirectSystem.from_parameters(
         ship.complete,
         seabed.complete,
-        structure.complete if structure is not None else None,
-        structure.model if structure is not None else None,
-        (ship.name, seabed.name, structure.name if structure is not None else None),
+        own_structure.complete if own_structure is not None else None,
+        own_structure.model if own_structure is not None else None,
+        (ship.name, seabed.name, own_structure.name if own_structure is not None else None),
     )
+    for rock in rocks:
+        if rock.seabed == seabed.name:
+            continue
+        rock_seabed, rock_structure = (
+            scenario.instance(rock.seabed),
+            scenario.instance(rock.structure),
+        )
+        if rock_structure.fmu_path is not None:
+            raise DirectModeError(
+                f"direct mode needs groundsim's own models; {rock_structure.name} is a foreign "
+                f"FMU ({rock_structure.fmu_path}): run it through FMI"
+            )
+        pair = DirectSystem.from_parameters(
+            ship.complete, rock_seabed.complete, rock_structure.complete, rock_structure.model
+        )
+        system.contacts.append(
+            Contact(pair.seabed, pair.structure, rock_seabed.name, rock_structure.name)
+        )
     report = None
     if progress is not None:
         report = lambda t: progress(t, m.end_time)  # noqa: E731
@@ -323,6 +432,9 @@ def run_direct(scenario: Any, progress: Callable[..., None] | None = None) -> An
         time, columns, status, error = simulate(
             system, m.end_time, m.output_interval, controls, report
         )
+    if rocks:  # the co-simulation's column order: instances as the scenario declares them
+        rank = {spec.name: i for i, spec in enumerate(scenario.fmus)}
+        columns = dict(sorted(columns.items(), key=lambda item: rank[item[0].partition(".")[0]]))
     return RunResult(
         timeseries=TimeSeries(time, columns),
         status=status,

@@ -112,9 +112,9 @@ def system_spec(scenario: Any, fmus: Mapping[str, Path | str] | None = None) -> 
     ports: dict[str, list[Port]] = {name: f.ports(name) for name, f in files.items()}
     default = getattr(scenario, "default_wiring", True)  # [connections] default = false
     graph = ConnectionGraph.default(ports) if default else ConnectionGraph(ports)
-    for c in scenario.remove_connections:
+    for c in scenario.connections_to_remove:
         graph.remove(c)
-    for c in scenario.add_connections:
+    for c in scenario.connections_to_add:
         graph.add(c)
     graph.validate()
     values: dict[str, dict[str, tuple[str, Any, str]]] = {}

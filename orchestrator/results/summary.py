@@ -8,6 +8,13 @@ their ports, not by instance names, so a swapped structural FMU is summarised th
 - seabed: the instance with a ``clearance`` output;
 - structure: the instance with a ``dissipated_energy`` output (absent in soft grounding).
 
+Several rocks (one seabed and one structure per rock, docs/theory.md §6.8): every instance
+with a ``clearance`` output is a seabed and every one with ``dissipated_energy`` a structure.
+The energies add up, ``damage_length`` is the sum of the structures' (each keeps its own
+damage record), ``damage_width`` and ``max_penetration`` the largest, and the bottom is
+breached if any is; each structure's own record is added as ``<instance>.<quantity>``
+(``PER_STRUCTURE_KEYS``).
+
 Definitions (docs/scenarios.md, section "Summary"):
 
 - ``stopping_distance`` [m]: horizontal path length of the body origin from the first contact
@@ -51,6 +58,16 @@ SUMMARY_KEYS = (
     "max_bow_rise",
 )
 
+#: each structure's own record in a summary of several (``<instance>.<key>``)
+PER_STRUCTURE_KEYS = (
+    "damage_length",
+    "damage_width",
+    "max_penetration",
+    "dissipated_energy",
+    "friction_energy",
+    "inner_bottom_breached",
+)
+
 #: surge speed below which the ship counts as stopped [m/s] (docs/scenarios.md, "Summary")
 STOPPED_SPEED = 0.05
 
@@ -62,6 +79,12 @@ def find_instance(columns: Mapping[str, np.ndarray], port: str) -> str | None:
         if name.endswith(suffix):
             return name[: -len(suffix)]
     return None
+
+
+def find_instances(columns: Mapping[str, np.ndarray], port: str) -> list[str]:
+    """Every instance name owning output ``port``, in column order."""
+    suffix = "." + port
+    return [name[: -len(suffix)] for name in columns if name.endswith(suffix)]
 
 
 def _last(x: np.ndarray) -> float:
@@ -90,13 +113,15 @@ def summarize_timeseries(
     length_pp: float,
     draught: float,
 ) -> dict[str, float | bool]:
-    """Summary dictionary with exactly ``SUMMARY_KEYS`` from a recorded time series."""
+    """Summary dictionary with ``SUMMARY_KEYS`` from a recorded time series (and, with several
+    structures, ``PER_STRUCTURE_KEYS`` of each as ``<instance>.<key>``)."""
     time = np.asarray(time, dtype=float)
     ship = find_instance(columns, "kinetic_energy")
     if ship is None:
         raise KeyError("no ship instance (an FMU with a 'kinetic_energy' output) in the results")
-    seabed = find_instance(columns, "clearance")
-    structure = find_instance(columns, "dissipated_energy")
+    seabeds = find_instances(columns, "clearance")
+    structures = find_instances(columns, "dissipated_energy")
+    seabed = seabeds[0] if seabeds else None
 
     def col(instance: str | None, port: str, default: float = 0.0) -> np.ndarray:
         if instance is None or f"{instance}.{port}" not in columns:
@@ -106,6 +131,8 @@ def summarize_timeseries(
     north, east = col(ship, "north"), col(ship, "east")
     surge = col(ship, "surge_velocity")
     in_contact = col(seabed, "in_contact") > 0.5
+    for other in seabeds[1:]:
+        in_contact |= col(other, "in_contact") > 0.5
     stopping_distance = 0.0
     if in_contact.any():
         first = int(np.argmax(in_contact))
@@ -114,8 +141,13 @@ def summarize_timeseries(
         steps = np.hypot(np.diff(north[first : last + 1]), np.diff(east[first : last + 1]))
         stopping_distance = float(steps.sum())
 
-    if structure is not None:
-        max_penetration = float(np.max(col(structure, "max_penetration"), initial=0.0))
+    def final(quantity: str) -> list[float]:
+        return [_last(col(s, quantity)) for s in structures]
+
+    if structures:
+        max_penetration = max(
+            float(np.max(col(s, "max_penetration"), initial=0.0)) for s in structures
+        )
     else:
         max_penetration = float(np.max(col(seabed, "penetration"), initial=0.0))
 
@@ -123,8 +155,10 @@ def summarize_timeseries(
     pe = col(ship, "potential_energy")
     hydro = col(ship, "hydrodynamic_dissipation")
     propulsion = col(ship, "propulsion_work")
-    dissipated = _last(col(structure, "dissipated_energy")) + _last(col(seabed, "soil_work"))
-    friction = _last(col(structure, "friction_energy"))
+    dissipated = sum(final("dissipated_energy"), 0.0)
+    for bed in seabeds or [None]:
+        dissipated += _last(col(bed, "soil_work"))
+    friction = sum(final("friction_energy"), 0.0)
     energy_in = ke[0] + pe[0] + propulsion[-1]
     energy_out = ke[-1] + pe[-1] + hydro[-1] + dissipated + friction
     balance = abs(energy_in - energy_out) / energy_in if energy_in > 0 else 0.0
@@ -140,17 +174,28 @@ def summarize_timeseries(
     )
     rise = fp_down[0] - fp_down if len(fp_down) else np.zeros(1)
 
-    return {
+    summary: dict[str, float | bool] = {
         "stopping_distance": stopping_distance,
         "max_penetration": max_penetration,
-        "damage_length": _last(col(structure, "damage_length")),
-        "damage_width": _last(col(structure, "damage_width")),
+        "damage_length": float(sum(final("damage_length"), 0.0)),
+        "damage_width": max(final("damage_width"), default=0.0),
         "dissipated_energy": float(dissipated),
         "friction_energy": float(friction),
         "initial_kinetic_energy": float(ke[0]),
         "energy_balance_error": float(balance),
-        "inner_bottom_breached": bool(_last(col(structure, "inner_bottom_breached")) > 0.5),
+        "inner_bottom_breached": any(b > 0.5 for b in final("inner_bottom_breached")),
         "final_heel": _last(roll),
         "final_trim": _last(pitch),
         "max_bow_rise": float(max(0.0, np.max(rise))),
     }
+    if len(structures) > 1:
+        for s in structures:
+            for key in PER_STRUCTURE_KEYS:
+                if key == "max_penetration":
+                    value: float | bool = float(np.max(col(s, key), initial=0.0))
+                elif key == "inner_bottom_breached":
+                    value = _last(col(s, key)) > 0.5
+                else:
+                    value = _last(col(s, key))
+                summary[f"{s}.{key}"] = value
+    return summary

@@ -16,7 +16,12 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import (
     FMU2Slave,
 )
-from groundsim.fmus.ship_dynamics.parameters import INPUTS, OUTPUT_NAMES, PARAMETERS
+from groundsim.fmus.ship_dynamics.parameters import (
+    CONTACT_SLOT_INPUTS,
+    INPUTS,
+    OUTPUT_NAMES,
+    PARAMETERS,
+)
 from groundsim.orchestrator.fmu_checks import fmu_problems
 from support.fmi_callbacks import collecting_callbacks
 
@@ -90,6 +95,7 @@ def test_fmu_passes_validation(fmu_path):
     md = read_model_description(str(fmu_path))
     names = [v.name for v in md.modelVariables]
     expected = [v.name for v in PARAMETERS + INPUTS] + list(OUTPUT_NAMES)
+    expected += [v.name for v in CONTACT_SLOT_INPUTS]  # after the outputs: earlier VRs kept
     assert names == expected
     assert md.modelName == "ShipDynamics"
     experiment = md.defaultExperiment

@@ -606,11 +606,12 @@ def _check_keys(ctx: _Context, sweep: Sweep, tables: Mapping[str, Mapping[str, A
     for key, value in sweep.set_values.items():
         set_key_path(base, key, value)
     try:
-        parse_scenario(base, sweep.base_path)
+        base_scenario = parse_scenario(base, sweep.base_path)
     except ScenarioError as error:
         raise SweepError(
             f"{ctx.where}: the base scenario with the [set] values is invalid: {error}"
         ) from None
+    _check_choices(ctx, sweep, base_scenario)
     candidates: dict[str, tuple[str, Sequence[Any]]] = {}
     for key, values in sweep.list_values.items():
         candidates[key] = ("list", values)
@@ -640,6 +641,53 @@ def _check_keys(ctx: _Context, sweep: Sweep, tables: Mapping[str, Mapping[str, A
             )
 
 
+def key_choices(scenario: Scenario, key: str) -> tuple[str, ...]:
+    """The values a categorical scenario key accepts (``seabed.rock_shape`` -> ``("cone",
+    ...)``), or ``()`` for a key that is not a choice (numbers, free text, unknown keys)."""
+    section, _, name = key.rpartition(".")
+    for spec in scenario.fmus:
+        if spec.section == section:
+            var = spec.variables.get(name)
+            return tuple(var.choices) if var is not None else ()
+    return ()
+
+
+def _categorical_values(sweep: Sweep) -> dict[str, tuple[str, list[Any]]]:
+    """key -> (where in the sweep file, the values it lists) of every list, grid and discrete
+    key: the keys whose values are written out and can be checked one by one."""
+    out: dict[str, tuple[str, list[Any]]] = {}
+    for key, values in sweep.list_values.items():
+        out[key] = (f"list.{_q(key)}", values)
+    for key, values in sweep.grid_axes.items():
+        out[key] = (f"grid.{_q(key)}", values)
+    for key, dist in sweep.sample_vars.items():
+        if dist.kind == "discrete":
+            out[key] = (f"sample.{_q(key)}.values", dist.params["values"])
+    return out
+
+
+def _check_choices(ctx: _Context, sweep: Sweep, scenario: Scenario) -> None:
+    """Every value of a categorical key (one with a fixed set of choices, like
+    ``seabed.rock_shape``) must be one of its choices: a misspelt shape in a grid is one error
+    naming the file, the key, the value and the choices, not a quarter of the cases invalid.
+    A continuous distribution over such a key is refused likewise."""
+    for key, dist in sweep.sample_vars.items():
+        choices = key_choices(scenario, key)
+        if choices and dist.kind != "discrete":
+            raise ctx.error(
+                f"sample.{_q(key)}.distribution",
+                dist.kind,
+                f'"discrete" (the key is categorical: one of {", ".join(map(repr, choices))})',
+            )
+    for key, (where, values) in _categorical_values(sweep).items():
+        choices = key_choices(scenario, key)
+        if not choices:
+            continue
+        for value in values:
+            if not isinstance(value, str) or value not in choices:
+                raise ctx.error(where, value, "one of " + ", ".join(map(repr, choices)))
+
+
 __all__ = [
     "SAMPLING_PLANS",
     "DISTRIBUTIONS",
@@ -650,6 +698,7 @@ __all__ = [
     "Sweep",
     "SweepError",
     "design_bytes",
+    "key_choices",
     "load_sweep",
     "max_sweep_cases",
     "parse_sweep",

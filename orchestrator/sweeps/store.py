@@ -5,6 +5,7 @@ Layout (docs/sweeps.md)::
     <out>/sweep.json          the sweep's design and mode (a resume must match it)
     <out>/cases/<id>/         one folder per finished case: case.json (+ time series)
     <out>/table.csv           one row per case, rebuilt from the case records
+    <out>/table_columns.json  the type of each table column (text columns stay text)
 
 Case folders are written beside their final name and renamed into place, so a killed sweep
 never leaves a half-written case; ``clean_partial`` removes what such a kill left over.
@@ -35,6 +36,18 @@ CASE_FILE = "case.json"
 SWEEP_FILE = "sweep.json"
 TABLE_CSV = "table.csv"
 TABLE_PARQUET = "table.parquet"
+TABLE_COLUMNS = "table_columns.json"
+
+#: the column types ``table_columns.json`` records (``column_types``)
+TEXT, BOOLEAN, INTEGER, NUMBER, JSON, MIXED, EMPTY = (
+    "text",
+    "boolean",
+    "integer",
+    "number",
+    "json",
+    "mixed",
+    "empty",
+)
 
 #: the files a case folder drops with ``timeseries=False`` (summary-only sweeps)
 TIMESERIES = ("timeseries.csv", "units.json")
@@ -162,11 +175,38 @@ def table_rows(out_dir: Path) -> tuple[list[str], list[dict[str, Any]]]:
     return columns, rows
 
 
+def column_types(columns: list[str], rows: list[dict[str, Any]]) -> dict[str, str]:
+    """column -> the type of its values: "text" (every value a string, a category such as a
+    rock shape), "boolean", "integer", "number", "json" (lists, tables), "mixed" or "empty"
+    (no value at all); empty cells (None) do not count."""
+    out = {}
+    for c in columns:
+        values = [row[c] for row in rows if row.get(c) is not None]
+        if not values:
+            kind = EMPTY
+        elif all(isinstance(v, str) for v in values):
+            kind = TEXT
+        elif all(isinstance(v, bool) for v in values):
+            kind = BOOLEAN
+        elif all(isinstance(v, int) and not isinstance(v, bool) for v in values):
+            kind = INTEGER
+        elif all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in values):
+            kind = NUMBER
+        elif all(isinstance(v, (list, dict)) for v in values):
+            kind = JSON
+        else:
+            kind = MIXED
+        out[c] = kind
+    return out
+
+
 def build_table(out_dir: Path | str) -> Path:
     """(Re)write ``table.csv`` (and ``table.parquet`` with pyarrow) from the case folders.
 
     The table holds only what determines a case and what it computed (no wall times, no
     worker names), so the same sweep with the same seed gives byte-identical tables.
+    ``table_columns.json`` beside it records each column's type, so ``read_table`` gives a
+    text column back as text even where a value looks like a number ("1", "nan", "True").
     """
     out_dir = Path(out_dir)
     columns, rows = table_rows(out_dir)
@@ -177,6 +217,7 @@ def build_table(out_dir: Path | str) -> Path:
         w.writerow([_cell(row[c]) for c in columns])
     path = out_dir / TABLE_CSV
     atomic_write_text(path, buf.getvalue())
+    atomic_write_text(out_dir / TABLE_COLUMNS, json_text({"columns": column_types(columns, rows)}))
     try:
         import pyarrow as pa
         import pyarrow.parquet as pq
@@ -213,13 +254,29 @@ def _parse_cell(text: str) -> Any:
         return text
 
 
+def read_column_types(path: Path | str) -> dict[str, str]:
+    """column -> type from the ``table_columns.json`` beside the ``table.csv`` at ``path``
+    (``{}`` when there is none: a table written before the types were recorded)."""
+    f = Path(path).parent / TABLE_COLUMNS
+    if not f.is_file():
+        return {}
+    try:
+        types = json.loads(f.read_text(encoding="utf-8")).get("columns", {})
+    except (OSError, ValueError, AttributeError):
+        log.warning("ignoring unreadable column types %s", f)
+        return {}
+    return {str(k): str(v) for k, v in types.items()} if isinstance(types, dict) else {}
+
+
 def read_table(path: Path | str) -> tuple[list[str], list[dict[str, Any]]]:
-    """(columns, rows) of a ``table.csv``; numbers, booleans and empty cells (None) parsed."""
+    """(columns, rows) of a ``table.csv``; numbers, booleans and empty cells (None) parsed,
+    text columns (``table_columns.json``) kept as text."""
+    text = {"case", "error"} | {c for c, t in read_column_types(path).items() if t == TEXT}
     with Path(path).open(newline="", encoding="utf-8") as f:
         reader = csv.reader(f)
         columns = next(reader)
         rows = [
-            {c: (v if c in ("case", "error") else _parse_cell(v)) for c, v in zip(columns, r)}
+            {c: ((v or None) if c in text else _parse_cell(v)) for c, v in zip(columns, r)}
             for r in reader
         ]
     for row in rows:

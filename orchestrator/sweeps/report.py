@@ -6,9 +6,13 @@ into DIR:
 - ``report_histograms.png``: distributions of damage length, damage width, maximum
   penetration and dissipated energy over the complete cases;
 - ``report_scatter.png``: each of these against each varied input, breached cases marked;
+- ``report_by_<key>.png``: for each categorical varied input (strings, e.g.
+  ``seabed.rock_shape``), box plots of the four quantities per category;
 - ``report.md``: counts, the breach probability with its exact (Clopper-Pearson) confidence
-  interval, percentiles of the four quantities, Spearman rank correlations with the varied
-  inputs, and every case that did not complete with its error.
+  interval, percentiles of the four quantities, Spearman rank correlations with the numeric
+  varied inputs, per category of each categorical input the counts, breach probability,
+  percentiles and within-category correlations, and every case that did not complete with
+  its error.
 
 The breach probability is the fraction of complete cases with ``inner_bottom_breached``; its
 interval is Clopper-Pearson (the beta-quantile inversion of the binomial test), which keeps at
@@ -21,7 +25,9 @@ from __future__ import annotations
 
 import io
 import math
-from collections.abc import Sequence
+import re
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -29,6 +35,8 @@ import numpy as np
 from groundsim.orchestrator.results.files import atomic_write_bytes, atomic_write_text
 from groundsim.orchestrator.results.run_result import COMPLETE
 from groundsim.orchestrator.sweeps.store import (
+    FAILED,
+    INVALID,
     build_table,
     read_records,
     read_sweep_meta,
@@ -43,6 +51,16 @@ QUANTITIES = {
     "dissipated_energy": ("dissipated energy", "MJ", 1e-6),
 }
 BREACH_KEY = "inner_bottom_breached"
+#: the statistics of each quantity in the tables: name -> column heading
+STATISTICS = {
+    "mean": "mean",
+    "std": "std",
+    "min": "min",
+    "p5": "5 %",
+    "median": "median",
+    "p95": "95 %",
+    "max": "max",
+}
 
 
 def clopper_pearson(k: int, n: int, confidence: float = 0.95) -> tuple[float, float]:
@@ -132,41 +150,273 @@ def _scatter(rows: list[dict[str, Any]], inputs: list[str], path: Path) -> Path:
     return _save(fig, path)
 
 
+def quantity_values(rows: Sequence[Mapping[str, Any]], key: str) -> np.ndarray:
+    """The numeric values of summary ``key`` over ``rows`` (SI units; rows without one left
+    out)."""
+    values = [r.get(key) for r in rows]
+    return np.array(
+        [v for v in values if isinstance(v, (int, float)) and not isinstance(v, bool)], float
+    )
+
+
+def quantity_statistics(x: np.ndarray) -> dict[str, float] | None:
+    """The ``STATISTICS`` of the values ``x`` (percentiles by numpy's default linear
+    interpolation, sample standard deviation, 0 for a single value); None without values."""
+    x = np.asarray(x, float)
+    if not len(x):
+        return None
+    p5, p50, p95 = np.percentile(x, [5, 50, 95])
+    return {
+        "mean": float(x.mean()),
+        "std": float(x.std(ddof=1)) if len(x) > 1 else 0.0,
+        "min": float(x.min()),
+        "p5": float(p5),
+        "median": float(p50),
+        "p95": float(p95),
+        "max": float(x.max()),
+    }
+
+
+def _stat_cells(stats: Mapping[str, float] | None, scale: float) -> str:
+    if stats is None:
+        return " | ".join("–" for _ in STATISTICS)
+    return " | ".join(f"{stats[s] * scale:.4g}" for s in STATISTICS)
+
+
 def _stats_table(rows: list[dict[str, Any]]) -> list[str]:
     lines = [
-        "| quantity | mean | std | min | 5 % | median | 95 % | max |",
-        "|---|---|---|---|---|---|---|---|",
+        "| quantity | " + " | ".join(STATISTICS.values()) + " |",
+        "|---|" + "---|" * len(STATISTICS),
     ]
     for key, (label, unit, scale) in QUANTITIES.items():
-        x = np.array([r[key] for r in rows if isinstance(r.get(key), (int, float))], float) * scale
-        if not len(x):
-            lines.append(f"| {label} [{unit}] | – | – | – | – | – | – | – |")
-            continue
-        p5, p50, p95 = np.percentile(x, [5, 50, 95])
-        cells = [x.mean(), x.std(ddof=1) if len(x) > 1 else 0.0, x.min(), p5, p50, p95, x.max()]
-        lines.append(f"| {label} [{unit}] | " + " | ".join(f"{c:.4g}" for c in cells) + " |")
+        stats = quantity_statistics(quantity_values(rows, key))
+        lines.append(f"| {label} [{unit}] | {_stat_cells(stats, scale)} |")
     return lines
 
 
-def _correlations(rows: list[dict[str, Any]], inputs: list[str]) -> list[str]:
+def _spearman_cells(rows: Sequence[Mapping[str, Any]], key: str) -> list[str]:
+    """Spearman's rank correlation of each quantity with input ``key`` over ``rows`` ("–"
+    with fewer than 3 values or no spread)."""
     from scipy.stats import spearmanr
 
-    numeric = [k for k in inputs if _numeric([r.get(k) for r in rows])]
+    x = np.array([r[key] for r in rows], float)
+    cells = []
+    for q in QUANTITIES:
+        y = np.array([r.get(q) if r.get(q) is not None else np.nan for r in rows], float)
+        ok = np.isfinite(y) & np.isfinite(x)
+        if ok.sum() < 3 or np.ptp(x[ok]) == 0 or np.ptp(y[ok]) == 0:
+            cells.append("–")
+        else:
+            cells.append(f"{spearmanr(x[ok], y[ok]).statistic:+.2f}")
+    return cells
+
+
+def _correlations(
+    rows: list[dict[str, Any]], inputs: list[str], categorical: list[str]
+) -> list[str]:
+    numeric = [k for k in inputs if k not in categorical and _numeric([r.get(k) for r in rows])]
+    lines = []
     if not numeric or len(rows) < 3:
-        return ["(needs at least 3 complete cases and a numeric varied input)"]
-    head = "| input | " + " | ".join(label for label, _, _ in QUANTITIES.values()) + " |"
-    lines = [head, "|---|" + "---|" * len(QUANTITIES)]
-    for k in numeric:
-        x = np.array([r[k] for r in rows], float)
-        cells = []
-        for q in QUANTITIES:
-            y = np.array([r.get(q) if r.get(q) is not None else np.nan for r in rows], float)
-            ok = np.isfinite(y)
-            if ok.sum() < 3 or np.ptp(x[ok]) == 0 or np.ptp(y[ok]) == 0:
-                cells.append("–")
-            else:
-                cells.append(f"{spearmanr(x[ok], y[ok]).statistic:+.2f}")
-        lines.append(f"| `{k}` | " + " | ".join(cells) + " |")
+        lines.append("(needs at least 3 complete cases and a numeric varied input)")
+    else:
+        head = "| input | " + " | ".join(label for label, _, _ in QUANTITIES.values()) + " |"
+        lines += [head, "|---|" + "---|" * len(QUANTITIES)]
+        for k in numeric:
+            lines.append(f"| `{k}` | " + " | ".join(_spearman_cells(rows, k)) + " |")
+    for k in categorical:
+        lines += [
+            "",
+            f"`{k}` is categorical: it has no rank correlation; its values are compared in "
+            f'the section "By `{k}`" below.',
+        ]
+    return lines
+
+
+# --- categorical inputs ------------------------------------------------------------------------
+def categorical_inputs(rows: Sequence[Mapping[str, Any]], inputs: Sequence[str]) -> list[str]:
+    """The varied inputs whose values are strings (categories such as ``seabed.rock_shape``)."""
+    out = []
+    for key in inputs:
+        values = [r.get(key) for r in rows if r.get(key) is not None]
+        if values and all(isinstance(v, str) for v in values):
+            out.append(key)
+    return out
+
+
+def declared_categories(
+    definition: Mapping[str, Any], key: str, rows: Sequence[Mapping[str, Any]] = ()
+) -> list[str]:
+    """The categories of input ``key`` in the order the sweep file lists them ([list], [grid]
+    or a discrete distribution's ``values``), then any other value in ``rows`` (sorted)."""
+    declared: list[Any] = []
+    for section in ("list", "grid"):
+        declared += list((definition.get(section) or {}).get(key, []))
+    sampled = (definition.get("sample") or {}).get(key) or {}
+    declared += list(sampled.get("values", []))
+    out: list[str] = []
+    for v in declared:
+        if isinstance(v, str) and v not in out:
+            out.append(v)
+    seen = sorted({r.get(key) for r in rows if isinstance(r.get(key), str)} - set(out))
+    return out + seen
+
+
+@dataclass(frozen=True)
+class CategorySummary:
+    """What the cases of one category of a categorical input gave."""
+
+    category: str
+    recorded: int  #: cases of this category with a record (any status)
+    complete: int
+    failed: int
+    invalid: int
+    breached: int  #: complete cases with the inner bottom breached
+    #: the Clopper-Pearson interval of breached / complete; None without complete cases
+    breach_interval: tuple[float, float] | None
+    #: quantity (``QUANTITIES`` key) -> ``quantity_statistics`` in SI units, None without values
+    statistics: dict[str, dict[str, float] | None]
+
+    @property
+    def breach_probability(self) -> float | None:
+        return self.breached / self.complete if self.complete else None
+
+
+def summarize_by_category(
+    rows: Sequence[Mapping[str, Any]],
+    key: str,
+    categories: Sequence[str],
+    confidence: float = 0.95,
+) -> list[CategorySummary]:
+    """One ``CategorySummary`` per category of input ``key`` over the table ``rows`` (every
+    status; the statistics and the breach probability over the complete ones)."""
+    out = []
+    for category in categories:
+        mine = [r for r in rows if r.get(key) == category]
+        done = [r for r in mine if r.get("status") == COMPLETE]
+        k = sum(bool(r.get(BREACH_KEY)) for r in done)
+        out.append(
+            CategorySummary(
+                category=category,
+                recorded=len(mine),
+                complete=len(done),
+                failed=sum(r.get("status") == FAILED for r in mine),
+                invalid=sum(r.get("status") == INVALID for r in mine),
+                breached=k,
+                breach_interval=clopper_pearson(k, len(done), confidence) if done else None,
+                statistics={q: quantity_statistics(quantity_values(done, q)) for q in QUANTITIES},
+            )
+        )
+    return out
+
+
+def by_category_figure_name(key: str) -> str:
+    """``report_by_<key>.png``, the key's characters other than letters, digits, ``.``, ``_``
+    and ``-`` replaced by ``_`` (``fmu[1].x`` -> ``report_by_fmu_1_.x.png``)."""
+    return "report_by_" + re.sub(r"[^A-Za-z0-9._-]", "_", key) + ".png"
+
+
+def _cell_text(text: str) -> str:
+    return text.replace("|", "\\|")
+
+
+def _by_category_figure(
+    rows: list[dict[str, Any]], key: str, categories: list[str], path: Path
+) -> Path:
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(max(8.0, 1.6 * len(categories) + 4.0), 7), layout="constrained")
+    axes = fig.subplots(2, 2).ravel()
+    positions = np.arange(1, len(categories) + 1)
+    for ax, (q, (label, unit, scale)) in zip(axes, QUANTITIES.items()):
+        groups = [[r for r in rows if r.get(key) == c] for c in categories]
+        data = [quantity_values(g, q) * scale for g in groups]
+        filled = [i for i, x in enumerate(data) if len(x)]
+        if filled:
+            ax.boxplot(
+                [data[i] for i in filled],
+                positions=positions[filled],
+                widths=0.5,
+                showfliers=False,
+                medianprops={"color": "k"},
+            )
+        for i, g in enumerate(groups):  # every case, breached ones marked
+            y = np.array([r.get(q) if r.get(q) is not None else np.nan for r in g], float)
+            hit = np.array([bool(r.get(BREACH_KEY)) for r in g], bool)
+            x = np.full(len(g), positions[i], float)
+            ax.scatter(x[~hit], y[~hit] * scale, s=12, c="tab:blue", zorder=3)
+            if hit.any():
+                ax.scatter(x[hit], y[hit] * scale, s=16, c="tab:red", marker="x", zorder=3)
+        ax.set_xticks(positions, categories)
+        ax.set_xlim(0.4, len(categories) + 0.6)
+        ax.set_xlabel(key)
+        ax.set_ylabel(f"{label} [{unit}]")
+    fig.suptitle(
+        f"By {key} over {len(rows)} complete cases (blue: intact, red x: inner bottom breached)"
+    )
+    return _save(fig, path)
+
+
+def _by_category_section(
+    rows: list[dict[str, Any]],
+    done: list[dict[str, Any]],
+    key: str,
+    categories: list[str],
+    numeric_inputs: list[str],
+    confidence: float,
+    figure: Path,
+) -> list[str]:
+    summaries = summarize_by_category(rows, key, categories, confidence)
+    level = f"{100 * confidence:g} %"
+    lines = [
+        f"## By `{key}`",
+        "",
+        f"`{key}` is categorical. Per value: the recorded cases, the breach probability over "
+        f"the complete ones with its {level} Clopper-Pearson interval, and the four quantities "
+        "over the complete ones.",
+        "",
+        f"| `{key}` | cases | complete | failed | invalid | breached | breach probability "
+        f"| {level} interval |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for c in summaries:
+        if c.breach_interval is None:
+            p, ci = "–", "–"
+        else:
+            p = f"{c.breach_probability:.4g}"
+            ci = f"[{c.breach_interval[0]:.4g}, {c.breach_interval[1]:.4g}]"
+        lines.append(
+            f"| {_cell_text(c.category)} | {c.recorded} | {c.complete} | {c.failed} | "
+            f"{c.invalid} | {c.breached} | {p} | {ci} |"
+        )
+    for q, (label, unit, scale) in QUANTITIES.items():
+        lines += [
+            "",
+            f"{label} [{unit}]:",
+            "",
+            f"| `{key}` | n | " + " | ".join(STATISTICS.values()) + " |",
+            "|---|---|" + "---|" * len(STATISTICS),
+        ]
+        for c in summaries:
+            n = len(quantity_values([r for r in done if r.get(key) == c.category], q))
+            lines.append(
+                f"| {_cell_text(c.category)} | {n} | {_stat_cells(c.statistics[q], scale)} |"
+            )
+    if numeric_inputs:
+        head = f"| `{key}` | input | " + " | ".join(lb for lb, _, _ in QUANTITIES.values())
+        lines += [
+            "",
+            f"Spearman rank correlations within each value of `{key}` (the pooled ones above "
+            "mix the categories):",
+            "",
+            head + " |",
+            "|---|---|" + "---|" * len(QUANTITIES),
+        ]
+        for c in categories:
+            mine = [r for r in done if r.get(key) == c]
+            for k in numeric_inputs:
+                cells = _spearman_cells(mine, k)
+                lines.append(f"| {_cell_text(c)} | `{k}` | " + " | ".join(cells) + " |")
+    lines += ["", f"![by {key}]({figure.name})", ""]
     return lines
 
 
@@ -192,6 +442,17 @@ def make_report(out_dir: Path | str, *, confidence: float = 0.95) -> Path:
 
     hist = _histograms(done, out / "report_histograms.png")
     scatter = _scatter(done, inputs, out / "report_scatter.png")
+    categorical = categorical_inputs(rows, inputs)
+    numeric_inputs = [
+        k for k in inputs if k not in categorical and _numeric([r.get(k) for r in done])
+    ]
+    by_category = []
+    for key in categorical:
+        categories = declared_categories(definition, key, rows)
+        figure = _by_category_figure(done, key, categories, out / by_category_figure_name(key))
+        by_category += _by_category_section(
+            rows, done, key, categories, numeric_inputs, confidence, figure
+        )
 
     lines = [f"# Sweep report: {definition.get('title', out.name)}", ""]
     lines += [
@@ -229,7 +490,8 @@ def make_report(out_dir: Path | str, *, confidence: float = 0.95) -> Path:
     lines += ["", "## Damage and energy over the complete cases", "", *_stats_table(done), ""]
     lines += [f"![distributions]({hist.name})", ""]
     lines += ["## Dependence on the varied inputs", "", "Spearman rank correlations:", ""]
-    lines += [*_correlations(done, inputs), "", f"![scatter]({scatter.name})", ""]
+    lines += [*_correlations(done, inputs, categorical), "", f"![scatter]({scatter.name})", ""]
+    lines += by_category
     if not_done:
         lines += ["## Cases not complete", "", "| case | status | error |", "|---|---|---|"]
         for r in not_done[:200]:
@@ -243,4 +505,16 @@ def make_report(out_dir: Path | str, *, confidence: float = 0.95) -> Path:
     return path
 
 
-__all__ = ["QUANTITIES", "clopper_pearson", "make_report"]
+__all__ = [
+    "QUANTITIES",
+    "STATISTICS",
+    "CategorySummary",
+    "by_category_figure_name",
+    "categorical_inputs",
+    "clopper_pearson",
+    "declared_categories",
+    "make_report",
+    "quantity_statistics",
+    "quantity_values",
+    "summarize_by_category",
+]

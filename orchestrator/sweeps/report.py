@@ -107,15 +107,23 @@ def _histograms(rows: list[dict[str, Any]], path: Path) -> Path:
     return _save(fig, path)
 
 
-def _axis_values(values: list[Any]) -> tuple[np.ndarray, list[str] | None]:
-    """Plot positions of an input's values (categories -> 0, 1, ... with labels)."""
+def _axis_values(
+    values: list[Any], order: Sequence[str] = ()
+) -> tuple[np.ndarray, list[str] | None]:
+    """Plot positions of an input's values (categories -> 0, 1, ... with labels, in
+    ``order`` first, then any others sorted)."""
     if _numeric(values):
         return np.array(values, float), None
-    cats = sorted({str(v) for v in values})
+    cats = list(order) + sorted({str(v) for v in values} - set(order))
     return np.array([cats.index(str(v)) for v in values], float), cats
 
 
-def _scatter(rows: list[dict[str, Any]], inputs: list[str], path: Path) -> Path:
+def _scatter(
+    rows: list[dict[str, Any]],
+    inputs: list[str],
+    path: Path,
+    categories: Mapping[str, Sequence[str]] | None = None,
+) -> Path:
     from matplotlib.figure import Figure
 
     n_in = max(1, len(inputs))
@@ -128,7 +136,7 @@ def _scatter(rows: list[dict[str, Any]], inputs: list[str], path: Path) -> Path:
             if key is None:
                 ax.set_visible(False)
                 continue
-            x, cats = _axis_values([r.get(key) for r in rows])
+            x, cats = _axis_values([r.get(key) for r in rows], (categories or {}).get(key, ()))
             y = np.array([r.get(q) if r.get(q) is not None else np.nan for r in rows], float)
             ax.scatter(x[~breached], y[~breached] * scale, s=10, c="tab:blue", label="intact")
             if breached.any():
@@ -141,7 +149,7 @@ def _scatter(rows: list[dict[str, Any]], inputs: list[str], path: Path) -> Path:
                     label="inner bottom breached",
                 )
             if cats is not None:
-                ax.set_xticks(range(len(cats)), cats)
+                ax.set_xticks(range(len(cats)), cats, rotation=30, ha="right")
             ax.set_xlabel(key)
             ax.set_ylabel(f"{label} [{unit}]")
     if breached.any():
@@ -440,18 +448,18 @@ def make_report(out_dir: Path | str, *, confidence: float = 0.95) -> Path:
     versions = {r.get("code_version") for r in read_records(out).values() if r.get("attempts")}
     versions.discard(None)
 
-    hist = _histograms(done, out / "report_histograms.png")
-    scatter = _scatter(done, inputs, out / "report_scatter.png")
     categorical = categorical_inputs(rows, inputs)
+    categories = {key: declared_categories(definition, key, rows) for key in categorical}
+    hist = _histograms(done, out / "report_histograms.png")
+    scatter = _scatter(done, inputs, out / "report_scatter.png", categories)
     numeric_inputs = [
         k for k in inputs if k not in categorical and _numeric([r.get(k) for r in done])
     ]
     by_category = []
     for key in categorical:
-        categories = declared_categories(definition, key, rows)
-        figure = _by_category_figure(done, key, categories, out / by_category_figure_name(key))
+        figure = _by_category_figure(done, key, categories[key], out / by_category_figure_name(key))
         by_category += _by_category_section(
-            rows, done, key, categories, numeric_inputs, confidence, figure
+            rows, done, key, categories[key], numeric_inputs, confidence, figure
         )
 
     lines = [f"# Sweep report: {definition.get('title', out.name)}", ""]

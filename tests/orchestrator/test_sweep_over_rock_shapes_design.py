@@ -6,6 +6,7 @@ strings with their weights, and a value that is not a rock shape is one located 
 from __future__ import annotations
 
 import itertools
+from pathlib import Path
 
 import pytest
 from groundsim.fmus.common.rock_geometry import ROCK_SHAPES
@@ -13,6 +14,7 @@ from groundsim.orchestrator.sweeps.design import SweepError, load_sweep
 from support.sweep_helpers import write_sweep
 
 SHAPES = ["cone", "paraboloid", "truncated_cone", "ridge"]
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "sweep_rock_shapes.toml"
 
 
 def test_grid_of_shapes_and_tip_radii_is_the_full_factorial_in_index_order(tmp_path) -> None:
@@ -119,3 +121,12 @@ def test_numeric_discrete_values_of_a_numeric_key_are_not_taken_for_categories(t
         c.inputs["seabed.rock_tip_radius"] for c in load_sweep(write_sweep(tmp_path, body)).cases()
     ]
     assert set(drawn) <= {0.5, 1.0, 2.0} and len(drawn) == 8
+
+
+def test_the_rock_shapes_example_expands_to_every_shape_and_tip_radius() -> None:
+    sweep = load_sweep(EXAMPLE)
+    pairs = [
+        (c.inputs["seabed.rock_shape"], c.inputs["seabed.rock_tip_radius"]) for c in sweep.cases()
+    ]
+    assert pairs == list(itertools.product(SHAPES, [0.25, 0.5, 1.0, 2.0]))
+    assert sweep.scenario(sweep.cases()[-1]).seabed["rock_depth"] == 8.5

@@ -1545,6 +1545,7 @@ def _expand_rocks(
             if v.causality == "parameter"
         }
         contacts.append(RockContact(k, rock_seabed.name, rock_structure.name, k))
+    _warn_about_rocks(ctx, specs, contacts, soft)
     if ship is not None:
         missing = sorted(
             contact_slot_name(f"contact_force_{c}", len(contacts))
@@ -1559,6 +1560,65 @@ def _expand_rocks(
                 + ", ".join(missing),
             )
     return contacts
+
+
+def _warn_about_rocks(
+    ctx: _Context, specs: list[FmuSpec], contacts: list[RockContact], soft: bool
+) -> None:
+    """Warn where the one-structure-per-rock treatment or the bed reads doubtfully
+    (docs/theory.md §6.11): two rocks whose damage paths overlap across the initial track
+    (each structure would find the other's torn plating intact), and a rock whose tip lies
+    under the sand of a soft bed (the sand's reaction does not know the rock)."""
+    by_name = {s.name: s for s in specs}
+    ship = next((s for s in specs if s.role == "ship"), None)
+    if ship is None:
+        return
+    yaw = float(ship.complete.get("initial_yaw", 0.0))
+    keel = float(ship.complete.get("draught", 0.0))
+    across = []
+    for rock in contacts:
+        p = by_name[rock.seabed].complete
+        height = max(keel - float(p["rock_depth"]), 0.0)  # tip above the even keel
+        try:
+            reach = rock_shape(p).section(yaw).radius_at(height)
+        except ParameterError:  # refused later, located (``_check_rock_shape``)
+            return
+        lateral = -math.sin(yaw) * float(p["rock_north"]) + math.cos(yaw) * float(p["rock_east"])
+        across.append((rock, lateral, reach))
+    for i, (a, ya, ra) in enumerate(across):
+        for b, yb, rb in across[i + 1 :]:
+            if abs(ya - yb) < ra + rb:
+                log.warning(
+                    "%s: rocks %d and %d of [[seabed.rock]] lie %.3g m apart across the ship's "
+                    "initial track, less than their contact widths at the keel (%.3g m): their "
+                    "damage paths may overlap, and each structural instance then finds the "
+                    "other's torn plating intact (docs/theory.md section 6.11)",
+                    ctx.where,
+                    a.rock,
+                    b.rock,
+                    abs(ya - yb),
+                    ra + rb,
+                )
+    if not soft:
+        return
+    bed = next(s for s in specs if s.role == "seabed")
+    try:
+        sand = _soft_bed(bed.complete)
+    except (ParameterError, ValueError, OSError):  # refused later, located (``_check_chart``)
+        return
+    for rock in contacts:
+        p = by_name[rock.seabed].complete
+        surface = float(sand.depth(float(p["rock_north"]), float(p["rock_east"])))
+        if float(p["rock_depth"]) >= surface:
+            log.warning(
+                "%s: rock %d of [[seabed.rock]] has its tip %.3g m deep, under the sand "
+                "surface (%.3g m there): the hull meets it only through the sand, whose "
+                "reaction does not know the rock (docs/theory.md section 6.11)",
+                ctx.where,
+                rock.rock,
+                float(p["rock_depth"]),
+                surface,
+            )
 
 
 def _contact_wiring(specs: list[FmuSpec], rocks: list[RockContact]) -> tuple[list[str], list[str]]:

@@ -246,3 +246,18 @@ def test_rocks_need_a_structure_even_on_a_soft_bed(tmp_path: Path) -> None:
     path.write_text(text.replace("charts/", str(EXAMPLES / "charts") + "/"))
     with pytest.raises(ScenarioError, match=r"each rock of \[\[seabed.rock\]\] needs one"):
         load_scenario(path)
+
+
+def test_rocks_on_one_strip_and_a_buried_rock_are_warned_about(caplog) -> None:
+    two = load_scenario(EXAMPLES / "rock_two_rocks_raking.toml")
+    with caplog.at_level("WARNING", logger="groundsim.scenario"):
+        two.with_values({"seabed.rock[1].east": -8.0})  # 13 m apart: separate strips
+    assert "damage paths may overlap" not in caplog.text
+    with caplog.at_level("WARNING", logger="groundsim.scenario"):
+        two.with_values({"seabed.rock[1].east": 3.0})  # 2 m apart across the track
+    assert "rocks 1 and 2 of [[seabed.rock]] lie 2 m apart" in caplog.text
+    caplog.clear()
+    bank = load_scenario(EXAMPLES / "soft_grounding_bank_with_rock.toml")
+    with caplog.at_level("WARNING", logger="groundsim.scenario"):
+        bank.with_values({"seabed.rock[0].depth": 2.5})  # the sand lies 2.32 m deep there
+    assert "under the sand surface" in caplog.text

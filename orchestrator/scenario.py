@@ -1407,7 +1407,7 @@ def _expand_rocks(
     variables: dict[str, dict[str, Variable]],
 ) -> list[RockContact]:
     """``[[seabed.rock]]``: one Seabed and one structural instance per rock (docs/theory.md
-    §6.8). A rock bed's first rock is the [seabed] instance itself and keeps the
+    §6.11). A rock bed's first rock is the [seabed] instance itself and keeps the
     [structure] instance; every other rock gets copies named ``<name>_rock<k>``. Under a soft
     bed every rock gets its own rock Seabed, the first the [structure] instance. The rock_*
     keys of [seabed] other than the position are every rock's defaults."""

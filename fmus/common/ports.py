@@ -40,7 +40,7 @@ def pose_inputs() -> tuple[Variable, ...]:
 
 
 #: contacts the ship takes at once: one structural model per rock, each feeding one slot of
-#: contact inputs (docs/theory.md §6.8). Slot 1 is ``contact_force_<c>`` / ``contact_point_<c>``;
+#: contact inputs (docs/theory.md §6.11). Slot 1 is ``contact_force_<c>`` / ``contact_point_<c>``;
 #: slot k >= 2 the same names with the suffix ``_k``. A fixed number because an FMI 2.0
 #: modelDescription is fixed; unused slots stay at their start value 0 and cost the ship a
 #: zero test each per step.

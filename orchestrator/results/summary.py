@@ -8,7 +8,7 @@ their ports, not by instance names, so a swapped structural FMU is summarised th
 - seabed: the instance with a ``clearance`` output;
 - structure: the instance with a ``dissipated_energy`` output (absent in soft grounding).
 
-Several rocks (one seabed and one structure per rock, docs/theory.md §6.8): every instance
+Several rocks (one seabed and one structure per rock, docs/theory.md §6.11): every instance
 with a ``clearance`` output is a seabed and every one with ``dissipated_energy`` a structure.
 The energies add up, ``damage_length`` is the sum of the structures' (each keeps its own
 damage record), ``damage_width`` and ``max_penetration`` the largest, and the bottom is

@@ -27,7 +27,7 @@ from groundsim.orchestrator.interop.osp import export_osp, libcosim_available, r
 from groundsim.orchestrator.results.summary import summarize_timeseries
 from groundsim.orchestrator.run import run_scenario
 from groundsim.orchestrator.scenario import load_scenario
-from support.interop_reference import MACRO_STEP, MODELS, jacobi_reference_scenario
+from support.interop_reference import EXAMPLE, MACRO_STEP, MODELS, jacobi_reference_scenario
 
 pytestmark = pytest.mark.skipif(libcosim_available() is not None, reason=str(libcosim_available()))
 
@@ -173,3 +173,26 @@ def test_libcosim_runs_our_fmus_under_a_tmpdir_pythonfmu_cannot_load_from(toy_fm
     assert run.returncode == 0, (run.returncode, run.stderr[-2000:])
     assert run.stdout.split() == ["complete", "201"]
     assert list(unsafe.iterdir()) == []
+
+
+def test_two_rocks_in_libcosim_equal_our_jacobi_master(fmus, tmp_path):
+    """Several rocks are two more instances and the contact-slot wiring (docs/ports.md
+    section 4.1), written into the OSP system as plain connections: libcosim must run the
+    same system, rock by rock (each structure's record within 0.5 %)."""
+    scenario = load_scenario(Path(EXAMPLE).parent / "rock_two_rocks_raking.toml").with_values(
+        {
+            "master.end_time": 22.0,  # the second rock is met at 17.5 s
+            "master.macro_step": H,
+            "master.output_interval": H,
+            "master.algorithm": "jacobi",
+        }
+    )
+    result = run_libcosim(export_osp(scenario, tmp_path / "two", fmus=fmus))
+    assert result.complete, result.error
+    theirs = summarize(result.timeseries.time, result.timeseries.columns, scenario)
+    jacobi = ours(scenario, fmus, "jacobi", H)
+    assert theirs["BottomStructure_rock2.damage_length"] > 1.0  # the second rock is met
+    for key in ("damage_length", "dissipated_energy", "friction_energy", "max_penetration"):
+        for prefix in ("", "BottomStructure.", "BottomStructure_rock2."):
+            a, b = theirs[prefix + key], jacobi[prefix + key]
+            assert abs(a - b) <= 0.005 * max(abs(a), abs(b)) + KEYS[key], (prefix + key, a, b)

@@ -29,6 +29,27 @@ from groundsim.orchestrator.results.files import atomic_write_bytes
 from groundsim.orchestrator.results.run_result import TimeSeries
 
 
+def _contacts(
+    ts: TimeSeries, scenario: Any, seabed: str | None, structure: str | None
+) -> list[tuple[str | None, str | None, str]]:
+    """(seabed, structure, name) of every rock contact: the scenario's [[seabed.rock]] pairs,
+    else the one seabed and structure of the run."""
+    rocks = getattr(scenario, "rocks", None) or []
+    pairs = [(r.seabed, r.structure, f"rock {r.rock}") for r in rocks]
+    pairs = [p for p in pairs if f"{p[0]}.penetration" in ts.columns]
+    return pairs or [(seabed, structure, "")]
+
+
+def _sum(ts: TimeSeries, port: str, zero: np.ndarray) -> np.ndarray:
+    """The sum of ``port`` over every instance that has it (several rocks' structures)."""
+    suffix = "." + port
+    total = zero
+    for name, values in ts.columns.items():
+        if name.endswith(suffix):
+            total = total + np.asarray(values, dtype=float)
+    return total
+
+
 def _instance_with(ts: TimeSeries, port: str) -> str | None:
     suffix = "." + port
     for name in ts.columns:
@@ -104,6 +125,8 @@ def plot_results(
     ship = _instance_with(ts, "kinetic_energy")
     seabed = _instance_with(ts, "clearance")
     structure = _instance_with(ts, "dissipated_energy")
+    contacts = _contacts(ts, scenario, seabed, structure)
+    several = len(contacts) > 1
     t = ts.time
     written: list[Path] = []
     length_pp = float(ship_p.get("length_pp", 174.0))
@@ -121,15 +144,17 @@ def plot_results(
             xn = north[k] + c * outline[:, 0] - s * outline[:, 1]
             ye = east[k] + s * outline[:, 0] + c * outline[:, 1]
             ax.plot(ye, xn, style, lw=0.8, label=label)
-    for i, sb in enumerate(seabeds):
-        if sb.get("seabed_type", "rock") == "rock" and "rock_north" in sb:
-            ax.plot(
-                sb.get("rock_east", 0.0),
-                sb["rock_north"],
-                "r^",
-                ms=10,
-                label="rock" if i == 0 else None,
-            )
+    rocks = [sb for sb in seabeds if sb.get("seabed_type", "rock") == "rock" and "rock_north" in sb]
+    for i, sb in enumerate(rocks):
+        ax.plot(sb.get("rock_east", 0.0), sb["rock_north"], "r^", ms=10)
+        ax.annotate(
+            "rock" if len(rocks) == 1 else f"rock {i + 1}",
+            (sb.get("rock_east", 0.0), sb["rock_north"]),
+            textcoords="offset points",
+            xytext=(6, 4),
+            fontsize=8,
+            color="r",
+        )
     ax.set_xlabel("east [m]")
     ax.set_ylabel("north [m]")
     ax.set_aspect("equal", adjustable="datalim")
@@ -143,22 +168,29 @@ def plot_results(
 
     # --- penetration and forces ------------------------------------------------------------
     fig, axes = plt.subplots(3, 1, figsize=(8, 8), sharex=True)
-    pen = _col(ts, seabed, "penetration")
-    if pen is not None:
-        axes[0].plot(t, pen, label="penetration")
-    clear = _col(ts, seabed, "clearance")
-    if clear is not None:
-        # the reporting cap (no hull above the rock tip) is not a distance: leave it out
-        shown = np.where(np.asarray(clear) >= CLEARANCE_NO_HULL, np.nan, clear)
-        axes[0].plot(t, shown, "--", label="clearance (hull above the rock tip)")
-    mp = _col(ts, structure, "max_penetration")
-    if mp is not None:
-        axes[0].plot(t, mp, ":", label="max penetration")
+    if seabed not in {bed for bed, _, _ in contacts}:  # a soft bed under rocks
+        furrow = _col(ts, seabed, "penetration")
+        if furrow is not None:
+            axes[0].plot(t, furrow, "k-", lw=0.8, label="soil penetration (furrow depth)")
+    for rock_bed, rock_structure, name in contacts:
+        tag = f" ({name})" if several else ""
+        rock_pen = _col(ts, rock_bed, "penetration")
+        if rock_pen is not None:
+            axes[0].plot(t, rock_pen, label="penetration" + tag)
+        clear = _col(ts, rock_bed, "clearance")
+        if clear is not None:
+            # the reporting cap (no hull above the rock tip) is not a distance: leave it out
+            shown = np.where(np.asarray(clear) >= CLEARANCE_NO_HULL, np.nan, clear)
+            axes[0].plot(t, shown, "--", label="clearance (hull above the rock tip)" + tag)
+        mp = _col(ts, rock_structure, "max_penetration")
+        if mp is not None:
+            axes[0].plot(t, mp, ":", label="max penetration" + tag)
+        for c in "xyz":
+            f = _col(ts, rock_structure, f"contact_force_{c}")
+            if f is not None:
+                axes[1].plot(t, f / 1e6, label=f"contact force {c}" + tag)
     axes[0].set_ylabel("[m]")
     for c in "xyz":
-        f = _col(ts, structure, f"contact_force_{c}")
-        if f is not None:
-            axes[1].plot(t, f / 1e6, label=f"contact force {c}")
         f = _col(ts, seabed, f"soil_force_{c}")
         if f is not None and np.any(f):
             axes[2].plot(t, f / 1e6, label=f"soil force {c}")
@@ -197,9 +229,9 @@ def plot_results(
         ("kinetic", ke),
         ("potential", pe),
         ("hydrodynamic damping", e(ship, "hydrodynamic_dissipation")),
-        ("structural (plastic + fracture)", e(structure, "dissipated_energy")),
-        ("friction", e(structure, "friction_energy")),
-        ("soil work", e(seabed, "soil_work")),
+        ("structural (plastic + fracture)", _sum(ts, "dissipated_energy", zero)),
+        ("friction", _sum(ts, "friction_energy", zero)),
+        ("soil work", _sum(ts, "soil_work", zero)),
     ]
     sinks = [(n, v) for n, v in sinks if np.any(v)]
     if sinks:
@@ -225,26 +257,36 @@ def plot_results(
     if isinstance(girders, str) and girders.strip():
         for j, y in enumerate(float(g) for g in girders.replace(",", " ").split()):
             ax.axhline(y, color="0.6", lw=0.6, ls="--", label="girders" if j == 0 else None)
-    cx, cy = _col(ts, seabed, "contact_point_x"), _col(ts, seabed, "contact_point_y")
-    contact = _col(ts, seabed, "in_contact")
-    if cx is not None and cy is not None:
-        mask = contact > 0.5 if contact is not None else (pen > 0 if pen is not None else None)
-        if mask is not None and np.any(mask):
-            ax.plot(cx[mask], cy[mask], "r.", ms=2, label="contact point history")
-            width = _col(ts, structure, "damage_width")
-            length = _col(ts, structure, "damage_length")
-            if width is not None and length is not None and width[-1] > 0:
-                order = np.argsort(cx[mask], kind="stable")
-                xs, ys = cx[mask][order], cy[mask][order]
-                half = 0.5 * float(width[-1])
-                ax.fill_between(
-                    xs,
-                    ys - half,
-                    ys + half,
-                    color="r",
-                    alpha=0.3,
-                    label=f"damage {length[-1]:.1f} m long, {width[-1]:.2f} m wide",
-                )
+    colours = ("r", "tab:orange", "m", "tab:brown", "c", "y", "tab:olive", "tab:pink")
+    for k, (rock_bed, rock_structure, name) in enumerate(contacts):
+        colour = colours[k % len(colours)]
+        tag = f"{name}: " if several else ""
+        cx, cy = _col(ts, rock_bed, "contact_point_x"), _col(ts, rock_bed, "contact_point_y")
+        contact = _col(ts, rock_bed, "in_contact")
+        rock_pen = _col(ts, rock_bed, "penetration")
+        if cx is None or cy is None:
+            continue
+        if contact is not None:
+            mask = contact > 0.5
+        else:
+            mask = rock_pen > 0 if rock_pen is not None else None
+        if mask is None or not np.any(mask):
+            continue
+        ax.plot(cx[mask], cy[mask], ".", color=colour, ms=2, label=tag + "contact point history")
+        width = _col(ts, rock_structure, "damage_width")
+        length = _col(ts, rock_structure, "damage_length")
+        if width is not None and length is not None and width[-1] > 0:
+            order = np.argsort(cx[mask], kind="stable")
+            xs, ys = cx[mask][order], cy[mask][order]
+            half = 0.5 * float(width[-1])
+            ax.fill_between(
+                xs,
+                ys - half,
+                ys + half,
+                color=colour,
+                alpha=0.3,
+                label=f"{tag}damage {length[-1]:.1f} m long, {width[-1]:.2f} m wide",
+            )
     ax.set_xlabel("body x (forward) [m]")
     ax.set_ylabel("body y (starboard) [m]")
     ax.invert_yaxis()  # starboard down when looking from above with the bow to the right

@@ -831,17 +831,7 @@ def _parse_fmu_section(
                 f"{ctx.where}: unknown key {section}.{key}{hint}; allowed in [{section}]: "
                 + ", ".join(sorted((*RESERVED, *params)))
             )
-        var = params[key]
-        value = _coerce(ctx, f"{section}.{key}", var, value)
-        if var.type == "String" and _is_file_key(key) and value:
-            resolved = ctx.resolve(value)
-            if not resolved.is_file():
-                raise ctx.error(
-                    f"{section}.{key}", value, f"an existing file (looked at {resolved})"
-                )
-            value = str(resolved)
-        _check_value(ctx, f"{section}.{key}", var, value)
-        spec.parameters[key] = value
+        spec.parameters[key] = _parameter_value(ctx, f"{section}.{key}", params[key], value)
     start = table.get("start", {})
     if not isinstance(start, dict):
         raise ctx.error(f"{section}.start", start, "a table of input start values")
@@ -857,6 +847,20 @@ def _parse_fmu_section(
         spec.start_values[key] = value
     spec.complete = {n: spec.parameters.get(n, v.start) for n, v in params.items()}
     return spec
+
+
+def _parameter_value(ctx: _Context, key: str, var: Variable, value: Any) -> Any:
+    """A parameter's TOML value at ``key`` (``seabed.rock[1].depth``): coerced to the
+    variable's type, a file name resolved against the scenario's folder (it must exist), and
+    checked against the variable's range."""
+    value = _coerce(ctx, key, var, value)
+    if var.type == "String" and _is_file_key(var.name) and value:
+        resolved = ctx.resolve(value)
+        if not resolved.is_file():
+            raise ctx.error(key, value, f"an existing file (looked at {resolved})")
+        value = str(resolved)
+    _check_value(ctx, key, var, value)
+    return value
 
 
 #: String parameters that name a file though their name does not end in _file or _path
@@ -1486,16 +1490,7 @@ def _expand_rocks(
         values: dict[str, Any] = {}
         for key, value in table.items():
             var = seabed_vars[keys[key]]
-            value = _coerce(ctx, f"{section}.{key}", var, value)
-            if var.type == "String" and _is_file_key(keys[key]) and value:
-                resolved = ctx.resolve(value)
-                if not resolved.is_file():
-                    raise ctx.error(
-                        f"{section}.{key}", value, f"an existing file (looked at {resolved})"
-                    )
-                value = str(resolved)
-            _check_value(ctx, f"{section}.{key}", var, value)
-            values[keys[key]] = value
+            values[keys[key]] = _parameter_value(ctx, f"{section}.{key}", var, value)
         k = i + 1
         if k == 1 and not soft:
             rock_seabed = seabed

@@ -1,6 +1,7 @@
 """The two soft-soil models against each other and against the rock reference case, one process.
 
     python benchmarks/soil_models.py [--repeat N] [--compare]
+    python benchmarks/soil_models.py --readings
 
 Runs large-scale test 1 at 1:12 (``examples/soft_grounding_test1.toml``, the panel model) and
 the same file with Pedersen's closed-form model
@@ -11,6 +12,10 @@ ratios pedersen1994 / panel and pedersen1994 / rock. ``--compare`` adds the term
 comparison of docs/validation.md section 1.9: along the pedersen1994 run, at a few times,
 both models' pore-pressure, drained-rupture and friction forces at the same pose, and the
 effective friction coefficient (reaction tangential to the slope / normal to it).
+``--readings`` prints only the readings table of that section (no timings): the four cases of Pedersen's Table 1
+(each one edit of speed and slope of the pedersen1994 file), direct mode at macro step 0.01 s,
+under each reading of the paper tried there (one or two scenario keys each), against his
+computed stopping distances.
 """
 
 from __future__ import annotations
@@ -91,11 +96,54 @@ def compare(times: tuple[float, ...] = (0.5, 1.0, 2.0, 3.0, 4.0)) -> None:
                   f"{kn(c['friction'])} | {mu:.2f} |")  # fmt: skip
 
 
+#: Pedersen's (1994) Table 1, computed column: (impact speed m/s, slope 1:X) -> distance m
+TABLE_1 = {(2.5, 12): 10.9, (2.5, 14): 11.6, (5.1, 9): 16.6, (5.1, 11): 18.1}
+#: the readings of docs/validation.md section 1.9: label -> the keys changed from the file
+READINGS = {
+    "record (the file as it is)": {},
+    "ship damping 0.2 (the test-1 file's ship)": {
+        "ship.damping_ratio_heave": 0.2,
+        "ship.damping_ratio_pitch": 0.2,
+    },
+    "w_a = v_n/2 (circle_mean)": {"seabed.pedersen_engelund_velocity": "circle_mean"},
+    "w_a = 4 v_n/pi (plate_mean)": {"seabed.pedersen_engelund_velocity": "plate_mean"},
+    "Darcy alone, eq. 5 (none)": {"seabed.pedersen_engelund_velocity": "none"},
+    "stem raked 30 deg": {"seabed.pedersen_stem_rake": math.radians(30.0)},
+}
+
+
+def readings() -> None:
+    base = load_scenario(EXAMPLES / "soft_grounding_test1_pedersen1994.toml")
+    cases = " | ".join(f"{v} m/s 1:{x}" for v, x in TABLE_1)
+    print(f"| reading | {cases} |")
+    print("|---|" + "---|" * len(TABLE_1))
+    print("| Pedersen's model (paper) | " + " | ".join(f"{d}" for d in TABLE_1.values()) + " |")
+    for label, keys in READINGS.items():
+        cells = []
+        for (speed, x), published in TABLE_1.items():
+            values = {
+                "ship.initial_surge_velocity": speed,
+                "seabed.seabed_slope_upper": 1.0 / x,
+                "master.macro_step": 0.01,
+                "ship.max_internal_step": 0.01,
+                "master.end_time": 10.0,
+                **keys,
+            }
+            result = run_scenario(base.with_values(values), direct=True, plots=False)
+            d = result.summary["stopping_distance"]
+            cells.append(f"{d:.2f} ({100.0 * (d / published - 1.0):+.0f} %)")
+        print(f"| {label} | " + " | ".join(cells) + " |", flush=True)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=2)
     parser.add_argument("--compare", action="store_true")
+    parser.add_argument("--readings", action="store_true")
     args = parser.parse_args(argv)
+    if args.readings:
+        readings()
+        return 0
     print(f"{platform.node()} ({os.cpu_count()} cores), load average {os.getloadavg()[0]:.1f}")
     cases = {
         "panel (test 1, 1:12)": EXAMPLES / "soft_grounding_test1.toml",

@@ -16,8 +16,8 @@ flat ship bottom and plane sides through the points A, B, C. Here:
 - pore-water pressure (eq. 12): F_p = 1/2 C_m V_R kappa per face, C_m V_R the added-mass volume
   of the flat elliptic plate with the buried part's area and inertia-ellipse aspect moving normal
   to itself ((4/3) pi a b^2 / E(1 - b^2/a^2), a >= b), kappa of eq. 10 from the face's normal
-  motion (``pedersen_pore_pressure_drive``), 1/k_e = 1/k + b max(v_n, 0) (eq. 6); compressive
-  only;
+  motion (``pedersen_pore_pressure_drive``), 1/k_e = 1/k + b |w_a| (eq. 6), |w_a| = max(v_n, 0)
+  or a fraction of it (``pedersen_engelund_velocity``); compressive only;
 - drained rupture: bottom Q_max = s_gamma integral 1/2 gamma' N_gamma B(x)^2 dx (eq. 14, B(x)
   the width of the buried bottom, s_gamma = 1 - 0.4 B_max/L_max), mobilised linearly over
   delta B_max of compression and unloaded over the same distance (delta = 0.03, the plastic
@@ -57,6 +57,16 @@ from .soft_soil import (
 
 SOIL_MODELS = ("panel", "pedersen1994")
 PORE_DRIVES = ("bed_normal", "plane_normal")
+#: readings of the "average relative flow velocity" |w_a| of Engelund's term (eq. 6), as a
+#: fraction of the face's normal velocity: the face's own (1), the power-equivalent mean over
+#: the flow of Pedersen's circle (Fig. 1, 1/2) and of the flat plate (4/pi), or Darcy's law
+#: alone (eq. 5, 0); docs/theory.md section 5.9
+ENGELUND_VELOCITIES = {
+    "face_normal": 1.0,
+    "circle_mean": 0.5,
+    "plate_mean": 4.0 / math.pi,
+    "none": 0.0,
+}
 
 _DEG = math.pi / 180.0
 
@@ -127,6 +137,16 @@ PEDERSEN1994_PARAMETERS: tuple[Variable, ...] = (
         "= the face's penetration normal to the bed, (n . e)(v . e), e into the bed; "
         "'plane_normal' = the face's whole normal velocity v . n relative to the soil at rest",
         choices=PORE_DRIVES,
+    ),
+    parameter(
+        "pedersen_engelund_velocity",
+        "face_normal",
+        "1",
+        "pedersen1994: the average relative flow velocity |w_a| of Engelund's term b |w_a| "
+        "(eq. 6): 'face_normal' = the face's normal velocity max(v_n, 0); 'circle_mean' = "
+        "v_n/2 and 'plate_mean' = 4 v_n/pi, the flow's power-equivalent mean around Pedersen's "
+        "circle (Fig. 1) and around a flat plate; 'none' = Darcy's law alone (eq. 5)",
+        choices=tuple(ENGELUND_VELOCITIES),
     ),
 )
 
@@ -366,6 +386,8 @@ class Pedersen1994Soil:
             k = engelund_permeability(d, e, alpha, float(p["soil_pore_water_viscosity"]))
         self.permeability = k
         self.nonlinear_factor = engelund_nonlinear_factor(d, e, beta)
+        #: |w_a| / v_n of eq. 6 (``pedersen_engelund_velocity``)
+        self.engelund_fraction = ENGELUND_VELOCITIES[p["pedersen_engelund_velocity"]]
         self.rho_w = float(p["soil_pore_water_density"])
         self.rho_g = self.rho_w * GRAVITY
         #: rho_w (1+e)/e of eq. 10: pore water accelerated through the skeleton
@@ -542,7 +564,8 @@ class Pedersen1994Soil:
                 e = face["into_soil"]
                 cos_a = float(n @ e)
                 vn, an = (cos_a * float(vel @ e), cos_a * float(acc @ e)) if cos_a > 0 else (0, 0)
-            drag = self.rho_g * (1.0 / self.permeability + self.nonlinear_factor * max(vn, 0.0))
+            flow = self.engelund_fraction * max(vn, 0.0)
+            drag = self.rho_g * (1.0 / self.permeability + self.nonlinear_factor * flow)
             kappa = self.pore_inertia * an + drag * vn
             pore = max(0.5 * face["added_volume"] * kappa, 0.0)
             # drained rupture

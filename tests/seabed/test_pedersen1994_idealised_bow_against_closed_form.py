@@ -10,6 +10,9 @@ geometry and its own interface contract.
   keel) carrying gamma' K_p * area * h_A/3 (eq. 13, depth linear over it);
 - the elliptic-plate added volume: a disc's (8/3) R^3 and the slender limit (pi/6) L B^2;
   polygon second moments against a rectangle's b h^3/12;
+- the readings of Engelund's |w_a| (eq. 6): the pore force of a side moving at a steady
+  normal velocity is linear in |w_a|/v_n, so ``circle_mean`` (1/2) lies halfway between
+  ``none`` (0, Darcy alone) and ``face_normal`` (1), ``plate_mean`` (4/pi) beyond;
 - a straight-on pose gives no sway force, roll or yaw moment; no mesh is built;
 - the bottom's loading/unloading history survives a JSON round trip exactly;
 - a bad soil_model or geometry value fails naming the parameter and its allowed range.
@@ -126,6 +129,32 @@ def test_plane_sides_carry_pore_pressure_of_their_normal_motion():
     assert faces_bed["bottom"]["pore"][2] < 0.0  # forward motion into the rising bed
 
 
+def test_engelund_velocity_readings_scale_the_nonlinear_term_only():
+    eta = pose_with_forefoot_buried(0.2)
+    nu = np.array([2.5, 0.0, 0.0, 0.0, 0.0, 0.0])  # steady: no acceleration term in kappa
+
+    def side_pore(reading: str) -> float:
+        soil = model(pedersen_engelund_velocity=reading).soil
+        return soil.components(np.eye(3), eta[:3], nu, np.zeros(6))["faces"]["starboard"]["pore"][1]
+
+    face, darcy = side_pore("face_normal"), side_pore("none")
+    assert (
+        side_pore("face_normal")
+        == model().soil.components(np.eye(3), eta[:3], nu, np.zeros(6))["faces"]["starboard"][
+            "pore"
+        ][1]
+    )  # the default
+    # kappa = rho_w g (1/k + b f v_n) v_n: linear in f = |w_a| / v_n
+    assert side_pore("circle_mean") == pytest.approx(0.5 * (face + darcy), rel=1e-12)
+    plate = darcy + 4.0 / math.pi * (face - darcy)
+    assert side_pore("plate_mean") == pytest.approx(plate, rel=1e-12)
+    # Darcy alone: 1/2 C_m V_R rho_w g v_n / k, v_n = u sin(alpha)
+    soil = model().soil
+    k, b = soil.permeability, soil.nonlinear_factor
+    v_n = 2.5 * math.sin(ALPHA)
+    assert face / darcy == pytest.approx(1.0 + b * v_n * k, rel=1e-9)
+
+
 def test_added_volume_and_second_moments_against_closed_form():
     r = 0.7
     assert elliptic_plate_added_volume(math.pi * r * r, 1.0) == pytest.approx(8.0 / 3.0 * r**3)
@@ -187,6 +216,7 @@ def test_history_restores_exactly_after_a_json_round_trip():
         ("soil_model", "pedersen", "panel"),
         ("pedersen_entrance_half_angle", 0.0, "pedersen_entrance_half_angle"),
         ("pedersen_pore_pressure_drive", "hull_normal", "plane_normal"),
+        ("pedersen_engelund_velocity", "own_flow", "face_normal"),
         ("pedersen_stem_half_breadth", 4.0, "pedersen_stem_half_breadth"),
     ],
 )

@@ -2,6 +2,7 @@
 
     python benchmarks/soil_models.py [--repeat N] [--compare]
     python benchmarks/soil_models.py --readings
+    python benchmarks/soil_models.py --work
 
 Runs large-scale test 1 at 1:12 (``examples/soft_grounding_test1.toml``, the panel model) and
 the same file with Pedersen's closed-form model
@@ -12,10 +13,13 @@ ratios pedersen1994 / panel and pedersen1994 / rock. ``--compare`` adds the term
 comparison of docs/validation.md section 1.9: along the pedersen1994 run, at a few times,
 both models' pore-pressure, drained-rupture and friction forces at the same pose, and the
 effective friction coefficient (reaction tangential to the slope / normal to it).
-``--readings`` prints only the readings table of that section (no timings): the four cases of Pedersen's Table 1
-(each one edit of speed and slope of the pedersen1994 file), direct mode at macro step 0.01 s,
-under each reading of the paper tried there (one or two scenario keys each), against his
-computed stopping distances.
+``--readings`` prints only the readings table of that section (no timings): the four cases
+of Pedersen's Table 1 (each one edit of speed and slope of the pedersen1994 file), direct
+mode at macro step 0.01 s, under each reading of the paper tried there (one or two scenario
+keys each), against his computed stopping distances. ``--work`` prints only the work table: along each of the four
+runs of the file (direct mode, macro step 0.005 s), the work done on the ship by each soil
+force term (pore pressure, drained rupture, friction; plane sides and bottom), and the
+sides' largest buried depth, 1/2 C_m V_R and pore force.
 """
 
 from __future__ import annotations
@@ -135,14 +139,66 @@ def readings() -> None:
         print(f"| {label} | " + " | ".join(cells) + " |", flush=True)
 
 
+def work() -> None:
+    base = load_scenario(EXAMPLES / "soft_grounding_test1_pedersen1994.toml")
+    names = ("north", "east", "down", "roll", "pitch", "yaw")
+    rates = ("surge_velocity", "sway_velocity", "heave_velocity", "roll_rate", "pitch_rate",
+             "yaw_rate")  # fmt: skip
+    keys = [(kind, term) for kind in ("side", "bottom") for term in ("pore", "friction", "drained")]
+    print("| case | stop m | soil work kJ | " + " | ".join(f"{k} {t} %" for k, t in keys)
+          + " | side depth m | side 1/2 C_m V_R m3 | side pore kN |")  # fmt: skip
+    print("|---|" + "---|" * (len(keys) + 5))
+    for speed, x in TABLE_1:
+        scenario = base.with_values(
+            {
+                "ship.initial_surge_velocity": speed,
+                "seabed.seabed_slope_upper": 1.0 / x,
+                "master.output_interval": 0.005,
+                "master.end_time": 8.0,
+            }
+        )
+        result = run_scenario(scenario, direct=True, plots=False)
+        ts = result.timeseries
+        soil = SeabedModel(scenario.seabed).soil
+        done = dict.fromkeys(keys, 0.0)
+        depth = volume = pore = 0.0
+        for i in range(1, len(ts.time)):
+            eta = np.array([ts[f"ShipDynamics.{n}"][i] for n in names])
+            nu = np.array([ts[f"ShipDynamics.{n}"][i] for n in rates])
+            dt = ts.time[i] - ts.time[i - 1]
+            nu_dot = (nu - np.array([ts[f"ShipDynamics.{n}"][i - 1] for n in rates])) / dt
+            geo, terms = soil._reaction(rotation_body_to_earth(*eta[3:]), eta[:3], nu, nu_dot)
+            v, w = nu[:3], nu[3:]
+            for face, t in terms.items():
+                kind = "bottom" if face == "bottom" else "side"
+                at_point = v + np.cross(w, t["point"])
+                at_drained = v + np.cross(w, t["point_drained"])
+                done[kind, "pore"] -= float(t["pore"] @ at_point) * dt
+                done[kind, "friction"] -= float(t["friction"] @ at_point) * dt
+                done[kind, "drained"] -= float(t["drained"] @ at_drained) * dt
+                if kind == "side":
+                    depth = max(depth, geo["faces"][face]["max_depth"])
+                    volume = max(volume, 0.5 * geo["faces"][face]["added_volume"])
+                    pore = max(pore, t["pore_magnitude"])
+        total = sum(done.values())
+        cells = " | ".join(f"{100.0 * done[k] / total:.0f}" for k in keys)
+        print(f"| {speed} m/s 1:{x} | {result.summary['stopping_distance']:.2f} | "
+              f"{total / 1e3:.0f} | {cells} | {depth:.2f} | {volume:.4f} | {pore / 1e3:.0f} |",
+              flush=True)  # fmt: skip
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=2)
     parser.add_argument("--compare", action="store_true")
     parser.add_argument("--readings", action="store_true")
+    parser.add_argument("--work", action="store_true")
     args = parser.parse_args(argv)
-    if args.readings:
-        readings()
+    if args.readings or args.work:
+        if args.readings:
+            readings()
+        if args.work:
+            work()
         return 0
     print(f"{platform.node()} ({os.cpu_count()} cores), load average {os.getloadavg()[0]:.1f}")
     cases = {

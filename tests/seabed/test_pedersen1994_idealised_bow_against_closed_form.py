@@ -133,21 +133,20 @@ def test_engelund_velocity_readings_scale_the_nonlinear_term_only():
     eta = pose_with_forefoot_buried(0.2)
     nu = np.array([2.5, 0.0, 0.0, 0.0, 0.0, 0.0])  # steady: no acceleration term in kappa
 
-    def side_pore(reading: str) -> float:
-        soil = model(pedersen_engelund_velocity=reading).soil
+    def side_pore(**extra) -> float:
+        soil = model(**extra).soil
         return soil.components(np.eye(3), eta[:3], nu, np.zeros(6))["faces"]["starboard"]["pore"][1]
 
-    face, darcy = side_pore("face_normal"), side_pore("none")
-    assert (
-        side_pore("face_normal")
-        == model().soil.components(np.eye(3), eta[:3], nu, np.zeros(6))["faces"]["starboard"][
-            "pore"
-        ][1]
-    )  # the default
+    face, darcy = (
+        side_pore(pedersen_engelund_velocity="face_normal"),
+        side_pore(pedersen_engelund_velocity="none"),
+    )
+    assert side_pore() == face  # the default
     # kappa = rho_w g (1/k + b f v_n) v_n: linear in f = |w_a| / v_n
-    assert side_pore("circle_mean") == pytest.approx(0.5 * (face + darcy), rel=1e-12)
-    plate = darcy + 4.0 / math.pi * (face - darcy)
-    assert side_pore("plate_mean") == pytest.approx(plate, rel=1e-12)
+    circle = side_pore(pedersen_engelund_velocity="circle_mean")
+    assert circle == pytest.approx(0.5 * (face + darcy), rel=1e-12)
+    plate = side_pore(pedersen_engelund_velocity="plate_mean")
+    assert plate == pytest.approx(darcy + 4.0 / math.pi * (face - darcy), rel=1e-12)
     # Darcy alone: 1/2 C_m V_R rho_w g v_n / k, v_n = u sin(alpha)
     soil = model().soil
     k, b = soil.permeability, soil.nonlinear_factor

@@ -5,13 +5,17 @@ Table 1 of the paper gives his model's stopping distances for the large-scale te
 1:11. The goal of the code-to-code check is each within TOLERANCE = 10 % with one set of
 inputs, every case one edit (impact speed, slope) of
 ``examples/soft_grounding_test1_pedersen1994.toml``. **That goal does not hold** (docs/validation.md
-section 1.9): with his idealised bow and force terms as implemented, test 1 comes out 14-29 %
-short and test 2 over 70 % short. So this test asserts what holds and what the record says:
+section 1.9): with his idealised bow, his force terms and his ship (no heave or pitch damping,
+eq. 15) as implemented, test 1 comes out 10-25 % short and test 2 over 70 % short, and test 2
+stops *shorter* than test 1, the opposite of his trend. No reading of the paper tried there
+closes it. So this test asserts what holds and what the record says:
 
-- the four stopping distances reproduce the documented record (RECORD, macro step 0.005 s)
-  within 6 % when run at 0.02 s (the step changes them by at most 5 %);
-- the documented misses against the published column: test 1 short by 10-35 %, test 2 short
-  by more than 60 % (so a change to the model that closes the gap must update the record);
+- the four stopping distances reproduce the documented record (RECORD, macro step 0.005 s,
+  FMI) within 6 % when run at 0.02 s in direct mode (the step changes them by at most 5 %);
+- the documented misses against the published column: test 1 at 1:12 short by 18-32 %, at
+  1:14 by 5-16 % (near the goal, not the goal: the record is -10.1 %), test 2 short by more
+  than 60 %; the goal (all four within TOLERANCE) is not met; test 2 at 1:9 stops shorter
+  than test 1 at 1:12 (so a change to the model that closes the gap must update the record);
 - a straight-on grounding keeps sway, roll and yaw at zero and the energy balance closes.
 
 Direct mode (the same SeabedModel), about 1.5 s a case.
@@ -28,13 +32,20 @@ from groundsim.orchestrator.scenario import load_scenario
 EXAMPLE = Path(__file__).parents[2] / "examples" / "soft_grounding_test1_pedersen1994.toml"
 #: the code-to-code goal (not met, see the module docstring)
 TOLERANCE = 0.10
+#: (speed, slope 1:X) -> the documented deviation from the published column, (low, high)
+DEVIATION = {
+    (2.5, 12): (-0.32, -0.18),
+    (2.5, 14): (-0.16, -0.05),
+    (5.1, 9): (-1.0, -0.60),
+    (5.1, 11): (-1.0, -0.60),
+}
 #: (impact speed m/s, slope 1:X) -> (Pedersen's computed stopping distance m, this model's
 #: record m at macro step 0.005 s, FMI co-simulation, docs/validation.md section 1.9)
 CASES = {
-    (2.5, 12): (10.9, 7.75),
-    (2.5, 14): (11.6, 9.92),
-    (5.1, 9): (16.6, 4.43),
-    (5.1, 11): (18.1, 5.04),
+    (2.5, 12): (10.9, 8.16),
+    (2.5, 14): (11.6, 10.43),
+    (5.1, 9): (16.6, 4.45),
+    (5.1, 11): (18.1, 5.08),
 }
 
 
@@ -69,11 +80,20 @@ def test_stopping_distance_reproduces_the_record(runs, case):
 def test_deviation_from_the_published_column_is_the_documented_one(runs, case):
     published, _ = CASES[case]
     deviation = runs[case].summary["stopping_distance"] / published - 1.0
-    assert abs(deviation) > TOLERANCE  # the goal is missed at every slope end ...
-    if case[0] == 2.5:  # ... by 14-29 % short on test 1
-        assert -0.35 < deviation < -0.10
-    else:  # ... and by over 70 % short on test 2
-        assert deviation < -0.60
+    low, high = DEVIATION[case]
+    assert low < deviation < high
+
+
+def test_the_goal_is_missed_and_the_speed_trend_reversed(runs):
+    deviations = [
+        runs[case].summary["stopping_distance"] / published - 1.0
+        for case, (published, _) in CASES.items()
+    ]
+    assert max(abs(d) for d in deviations) > TOLERANCE  # not all four within 10 %
+    # Pedersen's test 2 stops 1.5 times farther than his test 1; this model's stops shorter
+    distance = {case: runs[case].summary["stopping_distance"] for case in CASES}
+    assert distance[5.1, 9] < distance[2.5, 12]
+    assert distance[5.1, 11] < distance[2.5, 14]
 
 
 def test_straight_on_grounding_stays_in_the_symmetry_plane(runs):

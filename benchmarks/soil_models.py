@@ -2,7 +2,7 @@
 
     python benchmarks/soil_models.py [--repeat N] [--compare]
     python benchmarks/soil_models.py --readings
-    python benchmarks/soil_models.py --work
+    python benchmarks/soil_models.py --work [--drive PEDERSEN_PORE_PRESSURE_DRIVE]
 
 Runs large-scale test 1 at 1:12 (``examples/soft_grounding_test1.toml``, the panel model) and
 the same file with Pedersen's closed-form model
@@ -19,7 +19,8 @@ mode at macro step 0.01 s, under each reading of the paper tried there (one or t
 keys each), against his computed stopping distances. ``--work`` prints only the work table: along each of the four
 runs of the file (direct mode, macro step 0.005 s), the work done on the ship by each soil
 force term (pore pressure, drained rupture, friction; plane sides and bottom), and the
-sides' largest buried depth, 1/2 C_m V_R and pore force.
+sides' largest buried depth, 1/2 C_m V_R and pore force; ``--drive`` sets the file's
+``pedersen_pore_pressure_drive`` for it.
 """
 
 from __future__ import annotations
@@ -113,6 +114,9 @@ READINGS = {
     "w_a = 4 v_n/pi (plate_mean)": {"seabed.pedersen_engelund_velocity": "plate_mean"},
     "Darcy alone, eq. 5 (none)": {"seabed.pedersen_engelund_velocity": "none"},
     "stem raked 30 deg": {"seabed.pedersen_stem_rake": math.radians(30.0)},
+    "sides plane_normal, bottom bed_normal (sides_plane_bottom_bed)": {
+        "seabed.pedersen_pore_pressure_drive": "sides_plane_bottom_bed"
+    },
 }
 
 
@@ -139,8 +143,10 @@ def readings() -> None:
         print(f"| {label} | " + " | ".join(cells) + " |", flush=True)
 
 
-def work() -> None:
+def work(drive: str | None = None) -> None:
     base = load_scenario(EXAMPLES / "soft_grounding_test1_pedersen1994.toml")
+    if drive:
+        base = base.with_values({"seabed.pedersen_pore_pressure_drive": drive})
     names = ("north", "east", "down", "roll", "pitch", "yaw")
     rates = ("surge_velocity", "sway_velocity", "heave_velocity", "roll_rate", "pitch_rate",
              "yaw_rate")  # fmt: skip
@@ -193,12 +199,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--compare", action="store_true")
     parser.add_argument("--readings", action="store_true")
     parser.add_argument("--work", action="store_true")
+    parser.add_argument("--drive", default=None)
     args = parser.parse_args(argv)
     if args.readings or args.work:
         if args.readings:
             readings()
         if args.work:
-            work()
+            work(args.drive)
         return 0
     print(f"{platform.node()} ({os.cpu_count()} cores), load average {os.getloadavg()[0]:.1f}")
     cases = {

@@ -16,7 +16,8 @@ flat ship bottom and plane sides through the points A, B, C. Here:
 - pore-water pressure (eq. 12): F_p = 1/2 C_m V_R kappa per face, C_m V_R the added-mass volume
   of the flat elliptic plate with the buried part's area and inertia-ellipse aspect moving normal
   to itself ((4/3) pi a b^2 / E(1 - b^2/a^2), a >= b), kappa of eq. 10 from the face's normal
-  motion (``pedersen_pore_pressure_drive``), 1/k_e = 1/k + b |w_a| (eq. 6), |w_a| = max(v_n, 0)
+  motion (``pedersen_pore_pressure_drive``: its whole normal velocity, its penetration normal
+  to the bed, or the first for the sides and the second for the bottom), 1/k_e = 1/k + b |w_a| (eq. 6), |w_a| = max(v_n, 0)
   or a fraction of it (``pedersen_engelund_velocity``); compressive only;
 - drained rupture: bottom Q_max = s_gamma integral 1/2 gamma' N_gamma B(x)^2 dx (eq. 14, B(x)
   the width of the buried bottom, s_gamma = 1 - 0.4 B_max/L_max), mobilised linearly over
@@ -56,7 +57,7 @@ from .soft_soil import (
 )
 
 SOIL_MODELS = ("panel", "pedersen1994")
-PORE_DRIVES = ("bed_normal", "plane_normal")
+PORE_DRIVES = ("bed_normal", "plane_normal", "sides_plane_bottom_bed")
 #: readings of the "average relative flow velocity" |w_a| of Engelund's term (eq. 6), as a
 #: fraction of the face's normal velocity: the face's own (1), the power-equivalent mean over
 #: the flow of Pedersen's circle (Fig. 1, 1/2) and of the flat plate (4/pi), or Darcy's law
@@ -135,7 +136,9 @@ PEDERSEN1994_PARAMETERS: tuple[Variable, ...] = (
         "1",
         "pedersen1994: motion that drives the pore-water flow at a face (eq. 10): 'bed_normal' "
         "= the face's penetration normal to the bed, (n . e)(v . e), e into the bed; "
-        "'plane_normal' = the face's whole normal velocity v . n relative to the soil at rest",
+        "'plane_normal' = the face's whole normal velocity v . n relative to the soil at rest; "
+        "'sides_plane_bottom_bed' = the sides and stem as 'plane_normal', the bottom as "
+        "'bed_normal'",
         choices=PORE_DRIVES,
     ),
     parameter(
@@ -399,7 +402,14 @@ class Pedersen1994Soil:
         self.mu = float(p["steel_soil_friction"])
         self.mobilisation = float(p["soil_mobilisation_fraction"])
         self.v_reg = float(p["soil_regularisation_velocity"])
-        self.plane_normal = p["pedersen_pore_pressure_drive"] == "plane_normal"
+        drive = p["pedersen_pore_pressure_drive"]
+        #: face kinds whose pore flow is driven by their whole normal velocity (the others:
+        #: by their penetration normal to the bed)
+        self.plane_normal_kinds = {
+            "plane_normal": ("bottom", "side"),
+            "bed_normal": (),
+            "sides_plane_bottom_bed": ("side",),
+        }[drive]
         length, breadth, draught = float(p["length_pp"]), float(p["breadth"]), float(p["draught"])
         rake = float(p["pedersen_stem_rake"])
         x_a = float(p["pedersen_forefoot_x"])
@@ -558,7 +568,7 @@ class Pedersen1994Soil:
             acc = vd + _cross(wd, c) + _cross(w, vel)
             v_normal = float(vel @ n)
             # pore water, eq. 12 with kappa of eq. 10 and 1/k_e of eq. 6
-            if self.plane_normal:
+            if face["kind"] in self.plane_normal_kinds:
                 vn, an = v_normal, float(acc @ n)
             else:
                 e = face["into_soil"]

@@ -127,6 +127,11 @@ def test_plane_sides_carry_pore_pressure_of_their_normal_motion():
     bed = model(pedersen_pore_pressure_drive="bed_normal").soil
     faces_bed = bed.components(np.eye(3), eta[:3], nu, np.zeros(6))["faces"]
     assert faces_bed["bottom"]["pore"][2] < 0.0  # forward motion into the rising bed
+    # the mixed drive: the sides as plane_normal, the bottom as bed_normal, face by face
+    mixed = model(pedersen_pore_pressure_drive="sides_plane_bottom_bed").soil
+    faces_mixed = mixed.components(np.eye(3), eta[:3], nu, np.zeros(6))["faces"]
+    assert np.array_equal(faces_mixed["starboard"]["pore"], faces["starboard"]["pore"])
+    assert np.array_equal(faces_mixed["bottom"]["pore"], faces_bed["bottom"]["pore"])
 
 
 def test_engelund_velocity_readings_scale_the_nonlinear_term_only():

@@ -8,7 +8,8 @@ inputs, every case one edit (impact speed, slope) of
 section 1.9): with his idealised bow, his force terms and his ship (no heave or pitch damping,
 eq. 15) as implemented, test 1 comes out 10-25 % short and test 2 over 70 % short, and test 2
 stops *shorter* than test 1, the opposite of his trend. No reading of the paper tried there
-closes it. So this test asserts what holds and what the record says:
+closes it (the one that turns the trend round, the drive ``sides_plane_bottom_bed``, puts
+test 1 a quarter long). So this test asserts what holds and what the record says:
 
 - the four stopping distances reproduce the documented record (RECORD, macro step 0.005 s,
   FMI) within 6 % when run at 0.02 s in direct mode (the step changes them by at most 5 %);

@@ -117,11 +117,12 @@ ROCK_PARAMETERS: tuple[Variable, ...] = (
     *rock_shape_parameters(),
     parameter(
         "rock_contact_search",
-        "tip",
+        "surface",
         "1",
-        "'tip': contact on the vertical through the rock tip only (Taimuri et al. 2022); "
-        "'surface': also the rock's whole surface, sampled, against the hull's underside "
-        "(a flank on the bilge or the side shell)",
+        "'surface': the rock's whole surface, sampled, against the hull's underside, and the "
+        "tip's vertical exactly (a flank on the bilge or the side shell is found); 'tip': "
+        "contact on the vertical through the rock tip only (Taimuri et al. 2022; the "
+        "reference cases)",
         choices=ROCK_CONTACT_SEARCHES,
     ),
     parameter(

@@ -99,6 +99,7 @@ def test_cone_flank_on_bilge_circle(r, phi_deg, tip_radius, outboard, above_keel
         rock_depth=tip_z,
         rock_tip_radius=tip_radius,
         rock_semi_apex_angle=phi,
+        rock_contact_search="tip",
     )
     assert tip_only.evaluate(np.zeros(6), np.zeros(6)).penetration == 0.0
 

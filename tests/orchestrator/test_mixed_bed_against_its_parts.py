@@ -11,11 +11,12 @@ References:
 - *energy conservation*: with sand and rock acting at once, the balance of docs/scenarios.md
   ("Summary": soil work plus the structure's plastic and friction energy) is the explicit
   coupling's error only, so it must vanish at first order in the macro step: halving the
-  step halves it (ratio 2 within 10 %). A term left out of the balance would leave an error
-  that does not shrink.
+  step halves it (ratio 2 within 10 %), and it is small (below 0.5 % at 2.5 ms). A term
+  left out of the balance would leave an error that does not shrink.
 
 The runs use the bundled example on a coarse 0.3 m hull mesh and 4 s, with the rock moved
-to where the flat bottom meets it early (north 16 m, depth 1.8 m: contact from 2.8 s).
+to where the hull meets it early (north 16 m, depth 1.8 m: the forefoot's flank from about
+2 s).
 """
 
 from __future__ import annotations

@@ -15,7 +15,7 @@ References:
   left out of the balance would leave an error that does not shrink.
 
 The runs use the bundled example on a coarse 0.3 m hull mesh and 4 s, with the rock moved
-to where the hull meets it early (north 16 m, depth 1.8 m: the forefoot, 1.7 m aft of the stem,
+to where the hull meets it early (north 16 m, depth 1.8 m: the forefoot, 1.6 m aft of the stem,
 from 0.85 s).
 """
 

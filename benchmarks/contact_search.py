@@ -1,6 +1,6 @@
 """Per-query time of the rock contact search on a coarse (~1k panels) and a fine (~100k
 panels) hull mesh at the same block density (the automatic block size of 3 mean panel edges
-keeps ~25-30 panels per occupied block), and their ratio. The issue's criterion: ratio < 3,
+keeps ~25-30 panels per occupied block), and their ratio. The criterion: ratio < 3,
 i.e. the search must not scan all panels (brute force grows ~100x between the two meshes).
 
 Queries are representative of a grounding: the rock tip under the bottom of the fore body,

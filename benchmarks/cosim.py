@@ -4,7 +4,7 @@
 
 Prints the wall time of each (best of N runs after a warm-up run that extracts and loads the
 FMUs, so FMU loading is reported separately), their ratio, the per-macro-step cost of the
-master loop, and the issue-5 targets: the 40-s reference case through FMI in at most 1.0 s
+master loop, and the speed goals: the 40-s reference case through FMI in at most 1.0 s
 wall, and FMI no more than 1.5 x the direct mode.
 """
 

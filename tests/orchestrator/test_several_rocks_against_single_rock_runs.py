@@ -261,3 +261,19 @@ def test_rocks_on_one_strip_and_a_buried_rock_are_warned_about(caplog) -> None:
     with caplog.at_level("WARNING", logger="groundsim.scenario"):
         bank.with_values({"seabed.rock[0].depth": 2.5})  # the sand lies 2.32 m deep there
     assert "under the sand surface" in caplog.text
+
+
+def test_two_rock_ssp_archive_runs_the_same_system(tmp_path: Path) -> None:
+    """The SSP export writes the contact-slot wiring as plain connections; the archive,
+    loaded back as a scenario, must run the same system (same summary, both rocks)."""
+    from groundsim.orchestrator.interop.ssp import export_ssp
+
+    scenario = load_scenario(EXAMPLES / "rock_two_rocks_raking.toml").with_values(
+        {"master.end_time": 22.0}
+    )
+    archive = export_ssp(scenario, tmp_path / "two_rocks.ssp")
+    back = run_scenario(load_scenario(archive))
+    ours = run_scenario(scenario)
+    assert back.complete and ours.complete, (back.error, ours.error)
+    assert back.summary == ours.summary
+    assert back.summary["BottomStructure_rock2.damage_length"] > 1.0

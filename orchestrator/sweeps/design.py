@@ -645,6 +645,11 @@ def key_choices(scenario: Scenario, key: str) -> tuple[str, ...]:
     """The values a categorical scenario key accepts (``seabed.rock_shape`` -> ``("cone",
     ...)``), or ``()`` for a key that is not a choice (numbers, free text, unknown keys)."""
     section, _, name = key.rpartition(".")
+    if section.startswith("seabed.rock[") and section.endswith("]"):
+        # a [[seabed.rock]] table's key is the Seabed's rock parameter without "rock_"
+        seabed = scenario.role("seabed")
+        var = seabed.variables.get(f"rock_{name}") if seabed is not None else None
+        return tuple(var.choices) if var is not None else ()
     for spec in scenario.fmus:
         if spec.section == section:
             var = spec.variables.get(name)

@@ -130,3 +130,18 @@ def test_the_rock_shapes_example_expands_to_every_shape_and_tip_radius() -> None
     ]
     assert pairs == list(itertools.product(SHAPES, [0.25, 0.5, 1.0, 2.0]))
     assert sweep.scenario(sweep.cases()[-1]).seabed["rock_depth"] == 8.5
+
+
+def test_a_rock_table_shape_is_checked_like_the_single_rock_key(tmp_path) -> None:
+    """``seabed.rock[1].shape`` of a [[seabed.rock]] base is the Seabed's rock_shape: a value
+    that is no shape is refused when the sweep loads, not case by case."""
+    base = Path(__file__).resolve().parents[2] / "examples" / "rock_two_rocks_raking.toml"
+    path = tmp_path / "sweep.toml"
+    path.write_text(f'base = "{base}"\n[grid]\n"seabed.rock[1].shape" = ["cone", "pyramid"]\n')
+    with pytest.raises(SweepError) as info:
+        load_sweep(path)
+    assert str(info.value).startswith(
+        f"{path}: grid.\"seabed.rock[1].shape\" = 'pyramid' is invalid; allowed: one of "
+    )
+    path.write_text(f'base = "{base}"\n[grid]\n"seabed.rock[1].shape" = ["cone", "ridge"]\n')
+    assert len(load_sweep(path).cases()) == 2

@@ -350,28 +350,32 @@ class BottomStructureModel(DamageRecord):
             return _THETA_MAX  # no flaps: the friction factor alone falls monotonically
         mu = self.mu
         tan, sin, sqrt = math.tan, math.sin, math.sqrt
-
-        def f(theta: float) -> float:
-            s = sin(theta) * cos_g
-            return (tear * sqrt(tan(theta)) + other) * (1.0 + mu * sqrt(1.0 - s * s) / s)
-
-        # golden section, warm-started around the last committed angle
+        inv_phi = _INV_PHI
+        # golden section, warm-started around the last committed angle. F_H(theta) =
+        # (tear sqrt(tan theta) + other) (1 + mu sqrt(1 - s^2)/s), s = sin(theta) cos_g, is
+        # written out at each of its evaluations (the same operations in the same order, so
+        # the same values as a function would give, without the call: half the search's cost)
         lo = max(self.split_angle - 0.08, _THETA_MIN)
         hi = min(self.split_angle + 0.08, _THETA_MAX)
         for _ in range(2):
             a, b = lo, hi
-            c = b - _INV_PHI * (b - a)
-            e = a + _INV_PHI * (b - a)
-            fc, fe = f(c), f(e)
+            c = b - inv_phi * (b - a)
+            e = a + inv_phi * (b - a)
+            s = sin(c) * cos_g
+            fc = (tear * sqrt(tan(c)) + other) * (1.0 + mu * sqrt(1.0 - s * s) / s)
+            s = sin(e) * cos_g
+            fe = (tear * sqrt(tan(e)) + other) * (1.0 + mu * sqrt(1.0 - s * s) / s)
             while b - a > 2.0e-5:
                 if fc < fe:
                     b, e, fe = e, c, fc
-                    c = b - _INV_PHI * (b - a)
-                    fc = f(c)
+                    c = b - inv_phi * (b - a)
+                    s = sin(c) * cos_g
+                    fc = (tear * sqrt(tan(c)) + other) * (1.0 + mu * sqrt(1.0 - s * s) / s)
                 else:
                     a, c, fc = c, e, fe
-                    e = a + _INV_PHI * (b - a)
-                    fe = f(e)
+                    e = a + inv_phi * (b - a)
+                    s = sin(e) * cos_g
+                    fe = (tear * sqrt(tan(e)) + other) * (1.0 + mu * sqrt(1.0 - s * s) / s)
             theta = 0.5 * (a + b)
             at_edge = (theta - lo < 1.0e-4 and lo > _THETA_MIN) or (
                 hi - theta < 1.0e-4 and hi < _THETA_MAX

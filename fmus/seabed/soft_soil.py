@@ -822,6 +822,7 @@ class SoftSeabed:
                         p_dilatancy, cavitation_suction(geo["depth"], self.rho_g)
                     )
                 p_pore = half_width * (self.pore_inertia * ab + drag_bed * vb) + p_dilatancy
+        p_raw = p_pore
         p_pore = np.maximum(p_pore, 0.0)
 
         # drained rupture: bearing under bottom panels, passive pressure on the others
@@ -854,6 +855,11 @@ class SoftSeabed:
             "fric": fric,
             "t": (tx, ty, tz),
             "s_gamma": s_gamma,
+            # for ``velocity_jacobian``
+            "v_n": v_n,
+            "ub_dot": ub_dot,
+            "p_raw": p_raw,
+            "release": release,
         }
 
     def evaluate(
@@ -884,6 +890,104 @@ class SoftSeabed:
         total_area = area.sum()
         point = np.array((area @ rx, area @ ry, area @ rz)) / total_area
         return force, moment, float(geo["h_low"].max()), point, True
+
+    def velocity_jacobian(
+        self,
+        rotation: np.ndarray,
+        position_earth: np.ndarray,
+        nu: np.ndarray,
+        nu_dot: np.ndarray,
+    ) -> np.ndarray:
+        """C = -d(force, moment)/d(nu) of ``evaluate`` at a pose (6 x 6, rows Fx Fy Fz Mx My
+        Mz, columns u v w p q r; no state change): the soil reaction's damping, for a
+        ship that integrates it implicitly (docs/theory.md §5.5). Analytic in the velocity
+        terms: the pore pressure's Darcy and Engelund terms (every drive and option), the
+        side pressure's release, Coulomb friction; the acceleration terms (the added-mass
+        analogy's and the omega x v_i of a_i) are left out, as are the switches (a panel whose
+        pore pressure is clipped at 0 contributes no pore derivative). Zero out of contact."""
+        geo, out = self._reaction(rotation, position_earth, nu, nu_dot)
+        if geo is None:
+            return np.zeros((6, 6))
+        n = geo["normals"]
+        e = -geo["bed_normal_body"]  # into the soil
+        cos_a = geo["into_soil"]
+        half_width = 0.5 * geo["width"]
+        v_n, ub_dot = out["v_n"], out["ub_dot"]
+        darcy = self.rho_g / self.permeability
+        resistivity = self.rho_g * self.nonlinear_factor
+        # d p_pore / d v_i = alpha n + beta e (p is linear in v_n = n.v_i and U_b' = e.v_i,
+        # apart from Engelund's b |w_a| w_a)
+        drive = self.pore_drive
+        if drive == "bed_normal":
+            inflow = ub_dot * cos_a
+            drag = darcy + resistivity * np.maximum(inflow, 0.0)
+            beta = half_width * cos_a * (drag + resistivity * np.maximum(inflow, 0.0))
+            beta[cos_a <= 0.0] = 0.0
+            alpha = np.zeros_like(beta)
+        elif drive == "hull_normal":
+            engelund = resistivity * np.maximum(v_n, 0.0)
+            alpha = half_width * (darcy + 2.0 * engelund)
+            beta = np.zeros_like(alpha)
+        else:
+            vb = ub_dot * cos_a
+            along = self.tan_dilation * np.minimum(geo["burial"], half_width)
+            if self.own_flow_velocity:
+                bed = half_width * (darcy + 2.0 * resistivity * np.maximum(vb, 0.0))
+                slip = self.tan_dilation * np.maximum(v_n - vb, 0.0)
+                plough = along * (darcy + 2.0 * resistivity * slip)
+                d_bed_n = np.zeros_like(bed)
+                d_plough_n = np.zeros_like(plough)
+            else:  # one Engelund factor at the panel's v_n, d(b max(v_n, 0))/dv = b n
+                engelund = resistivity * np.maximum(v_n, 0.0)
+                bed = half_width * (darcy + engelund)
+                plough = along * (darcy + engelund)
+                d_bed_n = half_width * vb * resistivity * (v_n > 0.0)
+                d_plough_n = along * (v_n - vb) * resistivity * (v_n > 0.0)
+            if self.cavitation_limit:  # a capped ploughing term does not vary
+                p_dil = out["p_dilatancy"]
+                capped = p_dil >= cavitation_suction(geo["depth"], self.rho_g)
+                plough = np.where(capped, 0.0, plough)
+                d_plough_n = np.where(capped, 0.0, d_plough_n)
+            # term 1: bed * v_b, v_b = cos_a e.v; term 2: plough * (v_n - v_b)
+            alpha = plough + d_bed_n + d_plough_n
+            beta = (bed - plough) * cos_a
+        loaded = out["p_raw"] > 0.0
+        alpha = np.where(loaded, alpha, 0.0)
+        beta = np.where(loaded, beta, 0.0)
+        # side pressure released over v_n in (-v_reg, 0): d sigma/d v_n = gamma K h / v_reg
+        release = out["release"]
+        side_rate = (self.gamma * self.k_gamma / self.v_reg) * geo["h_vert"]
+        alpha = alpha + np.where(~geo["bottom"] & (release > 0.0) & (release < 1.0), side_rate, 0.0)
+        area = out["area"]
+        # g = d(pa)/d(v_i), the panel's total normal force
+        g = (area * alpha)[:, None] * n + (area * beta)[:, None] * e
+        t = np.stack(out["t"], axis=1)
+        pa = out["pa"]
+        inv_s = 1.0 / np.sqrt(np.einsum("ij,ij->i", t, t) + self.v_reg * self.v_reg)
+        fric = out["fric"]  # -mu pa / S
+        # d f_i/d v_i = -(n + mu t/S) g^T + (mu pa/S^3) t t^T + fric (I - n n^T)
+        lead = n + (self.mu * inv_s)[:, None] * t
+        jac = -lead[:, :, None] * g[:, None, :]
+        jac += (self.mu * pa * inv_s**3)[:, None, None] * (t[:, :, None] * t[:, None, :])
+        jac += fric[:, None, None] * (np.eye(3) - n[:, :, None] * n[:, None, :])
+        # v_i = v + omega x r_i: d v_i/d omega = W_i = -[r_i]x; moment m_i = r_i x f_i
+        rx, ry, rz = out["r"]
+        zero = np.zeros_like(rx)
+        cross = np.stack(
+            (
+                np.stack((zero, -rz, ry), axis=1),
+                np.stack((rz, zero, -rx), axis=1),
+                np.stack((-ry, rx, zero), axis=1),
+            ),
+            axis=1,
+        )  # [r_i]x
+        jac_w = -np.einsum("nij,njk->nik", jac, cross)
+        c = np.empty((6, 6))
+        c[0:3, 0:3] = jac.sum(axis=0)
+        c[0:3, 3:6] = jac_w.sum(axis=0)
+        c[3:6, 0:3] = np.einsum("nij,njk->ik", cross, jac)
+        c[3:6, 3:6] = np.einsum("nij,njk->ik", cross, jac_w)
+        return -c
 
     def components(
         self,

@@ -267,18 +267,28 @@ class ShipModel:
         thrust_ratio: float,
         loads: Loads | LoadsFunction,
         on_substep: SubstepCallback | None = None,
+        damping: Any = None,
     ) -> None:
         """Advance by ``duration`` s with RK4 sub-steps <= max_internal_step.
 
         ``loads``: (contact_force, contact_point, external_force, external_moment), body frame,
         held constant; or a callable ``loads(eta, nu)`` returning that tuple, evaluated at
         every RK stage. ``on_substep(eta, nu, h)`` is called after each sub-step.
+
+        ``damping`` (constant loads only): C = -d(external force, moment)/d(nu), 6 x 6 (rows
+        X Y Z K M N, columns u v w p q r), of the external loads at the start of the step. The
+        ship then integrates the external loads as F_ext - C (nu - nu_start): a stiff damper
+        (the soft soil's pore pressure, docs/theory.md §5.8) is integrated with the ship
+        instead of being held, in sub-steps short enough for it (h lambda_max(M^-1 C) <= 1/2, where
+        RK4's error on the damper's decay is 5e-4 per sub-step).
         """
         if not duration > 0.0:
             if duration == 0.0:
                 return
             raise ValueError(f"duration {duration!r} s must be >= 0")
         n = max(1, math.ceil(duration / self._max_step - 1e-9))
+        if damping is not None and not callable(loads):
+            loads, n = self._linearised_loads(loads, np.asarray(damping, dtype=float), duration, n)
         h = duration / n
         control = (
             math.sin(rudder_angle),
@@ -331,6 +341,25 @@ class ShipModel:
             self.time += h
             if on_substep is not None:
                 on_substep(np.array(x[0:6]), np.array(x[6:12]), h)
+
+    def _linearised_loads(
+        self, loads: Loads, damping: np.ndarray, duration: float, n: int
+    ) -> tuple[LoadsFunction, int]:
+        """The constant ``loads`` with their external part linearised in nu about the current
+        velocities (``advance``'s ``damping``), and the sub-step count for its stiffest mode."""
+        rate = float(np.abs(np.linalg.eigvals(np.linalg.solve(self.mass_matrix, damping))).max())
+        n = max(n, math.ceil(2.0 * duration * rate - 1e-9))
+        force, point, external_force, external_moment = loads
+        held = np.concatenate(
+            (np.asarray(external_force, float), np.asarray(external_moment, float))
+        )
+        nu0 = np.array(self._x[6:12])
+
+        def linearised(eta: np.ndarray, nu: np.ndarray) -> Loads:
+            f = held - damping @ (nu - nu0)
+            return force, point, f[0:3], f[3:6]
+
+        return linearised, n
 
     def _advance_with_memory(
         self,

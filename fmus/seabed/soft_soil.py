@@ -560,6 +560,10 @@ class SoftSeabed:
         )
         #: plastic offset U_p of each panel (internal order) of the bearing loading law [m]
         self.plastic = np.zeros(self.n_panels)
+        #: the last reaction and what it was computed from (a ``velocity_jacobian`` at the pose
+        #: of the last evaluate reuses it); the history's version, counted up by every commit
+        self._last_reaction: tuple[Any, ...] | None = None
+        self._history_version = 0
 
     @property
     def centroids(self) -> np.ndarray:
@@ -758,6 +762,15 @@ class SoftSeabed:
         geo = self._contact(np.asarray(rotation, float), np.asarray(position_earth, float))
         if geo is None:
             return None, {}
+        last = self._last_reaction
+        if (
+            last is not None
+            and last[0] is geo
+            and last[1] == self._history_version
+            and np.array_equal(last[2], nu)
+            and np.array_equal(last[3], nu_dot)
+        ):
+            return geo, last[4]  # the same pose, velocities and history (velocity_jacobian)
         idx = geo["idx"]
         n = geo["normals"]
         nx, ny, nz = n[:, 0], n[:, 1], n[:, 2]
@@ -844,7 +857,7 @@ class SoftSeabed:
         fx = fric * tx - pa * nx
         fy = fric * ty - pa * ny
         fz = fric * tz - pa * nz
-        return geo, {
+        out = {
             "f": (fx, fy, fz),
             "r": (rx, ry, rz),
             "area": area,
@@ -861,6 +874,14 @@ class SoftSeabed:
             "p_raw": p_raw,
             "release": release,
         }
+        self._last_reaction = (
+            geo,
+            self._history_version,
+            np.array(nu, dtype=float),
+            np.array(nu_dot, dtype=float),
+            out,
+        )
+        return geo, out
 
     def evaluate(
         self,
@@ -962,31 +983,30 @@ class SoftSeabed:
         # g = d(pa)/d(v_i), the panel's total normal force
         g = (area * alpha)[:, None] * n + (area * beta)[:, None] * e
         t = np.stack(out["t"], axis=1)
-        pa = out["pa"]
         inv_s = 1.0 / np.sqrt(np.einsum("ij,ij->i", t, t) + self.v_reg * self.v_reg)
         fric = out["fric"]  # -mu pa / S
-        # d f_i/d v_i = -(n + mu t/S) g^T + (mu pa/S^3) t t^T + fric (I - n n^T)
+        # per panel d f_i/d v_i = -(n + mu t/S) g^T + k t t^T + fric (I - n n^T), k = mu pa/S^3;
+        # v_i = v + omega x r_i, so d v_i/d omega = -[r_i]x and x^T (-[r]x) = (r x x)^T, and
+        # the moments r_i x f_i take [r_i]x on the left; every sum is a 3 x 3 product
         lead = n + (self.mu * inv_s)[:, None] * t
-        jac = -lead[:, :, None] * g[:, None, :]
-        jac += (self.mu * pa * inv_s**3)[:, None, None] * (t[:, :, None] * t[:, None, :])
-        jac += fric[:, None, None] * (np.eye(3) - n[:, :, None] * n[:, None, :])
-        # v_i = v + omega x r_i: d v_i/d omega = W_i = -[r_i]x; moment m_i = r_i x f_i
-        rx, ry, rz = out["r"]
-        zero = np.zeros_like(rx)
-        cross = np.stack(
-            (
-                np.stack((zero, -rz, ry), axis=1),
-                np.stack((rz, zero, -rx), axis=1),
-                np.stack((-ry, rx, zero), axis=1),
-            ),
-            axis=1,
-        )  # [r_i]x
-        jac_w = -np.einsum("nij,njk->nik", jac, cross)
+        kt = (self.mu * out["pa"] * inv_s**3)[:, None] * t
+        fn = fric[:, None] * n
+        r = np.stack(out["r"], axis=1)
+        rg, rt, rn, rl = np.cross(r, g), np.cross(r, t), np.cross(r, n), np.cross(r, lead)
+        rkt, rfn = np.cross(r, kt), np.cross(r, fn)
+        fr = fric @ r
+        fr_cross = np.array(((0.0, -fr[2], fr[1]), (fr[2], 0.0, -fr[0]), (-fr[1], fr[0], 0.0)))
         c = np.empty((6, 6))
-        c[0:3, 0:3] = jac.sum(axis=0)
-        c[0:3, 3:6] = jac_w.sum(axis=0)
-        c[3:6, 0:3] = np.einsum("nij,njk->ik", cross, jac)
-        c[3:6, 3:6] = np.einsum("nij,njk->ik", cross, jac_w)
+        c[0:3, 0:3] = -lead.T @ g + kt.T @ t + fric.sum() * np.eye(3) - fn.T @ n
+        c[0:3, 3:6] = -lead.T @ rg + kt.T @ rt - fr_cross - fn.T @ rn
+        c[3:6, 0:3] = -rl.T @ g + rkt.T @ t + fr_cross - rfn.T @ n
+        c[3:6, 3:6] = (
+            -rl.T @ rg
+            + rkt.T @ rt
+            + (fric @ np.einsum("ij,ij->i", r, r)) * np.eye(3)
+            - (fric[:, None] * r).T @ r
+            - rfn.T @ rn
+        )
         return -c
 
     def components(
@@ -1071,6 +1091,7 @@ class SoftSeabed:
         excess = depth - self.plastic[idx] - yield_distance
         flowing = excess > 0.0
         self.plastic[idx[flowing]] = depth[flowing] - yield_distance
+        self._history_version += 1
 
     # --- state -------------------------------------------------------------------------
     def get_state(self) -> dict[str, Any]:
@@ -1090,3 +1111,4 @@ class SoftSeabed:
         if panels.size:
             plastic[inverse[panels]] = np.asarray(state["plastic_offset"], dtype=float)
         self.plastic = plastic
+        self._history_version += 1

@@ -540,11 +540,6 @@ class SoftSeabed:
         self.panel_table[:, 0:3] = centroids
         np.subtract(corner_sorted, centroids[:, None, :], out=corner_sorted)  # now the offsets
         self.panel_table[:, 3:12] = corner_sorted.reshape(-1, 9)
-        #: an upper bound of each panel's corner distance from its centroid [m] (float32, 2.4
-        #: MiB on the 600k-panel hull): no corner lies deeper below the centroid than this
-        radius = np.sqrt(np.max(np.einsum("ikj,ikj->ik", corner_sorted, corner_sorted), axis=1))
-        self.corner_radius = (radius * (1.0 + 1e-6) + 1e-9).astype(np.float32)
-        del radius
         del centroids, corner_sorted
         self.block_centre = 0.5 * (lo + hi)
         self.block_half = 0.5 * (hi - lo) * (1.0 + 1e-9) + 1e-9
@@ -675,36 +670,29 @@ class SoftSeabed:
         if near.size == 0:
             return None
         cand = self._ranges(self.block_start[near], self.block_stop[near])
-        cx, cy, cz = self.cx[cand], self.cy[cand], self.cz[cand]
+        table = self.panel_table[cand]
+        cx, cy, cz = table[:, 0], table[:, 1], table[:, 2]
         en = r[0, 0] * cx + r[0, 1] * cy + r[0, 2] * cz + position[0]
         ee = r[1, 0] * cx + r[1, 1] * cy + r[1, 2] * cz + position[1]
         ed = r[2, 0] * cx + r[2, 1] * cy + r[2, 2] * cz + position[2]
         h_vert = ed - bed.depth(en, ee)
-        # panels whose centroid is deeper than minus their corner radius: only these can have
-        # a corner below the bed (a conservative cut, so the set below is exactly the one of
-        # every candidate; on a long flat contact it keeps a third of the candidates)
-        near_bed = np.flatnonzero(h_vert + self.corner_radius[cand] > 0.0)
-        table = self.panel_table[cand[near_bed]]
         # vertical extent of each panel about its centroid (earth z of the corner offsets)
         r20, r21, r22 = r[2]
         dz0 = table[:, 3] * r20 + table[:, 4] * r21 + table[:, 5] * r22
         dz1 = table[:, 6] * r20 + table[:, 7] * r21 + table[:, 8] * r22
         dz2 = table[:, 9] * r20 + table[:, 10] * r21 + table[:, 11] * r22
-        # deepest corner below the bed
-        h_low = h_vert[near_bed] + np.maximum(np.maximum(dz0, dz1), dz2)
-        kept = np.flatnonzero(h_low > 0.0)
-        if kept.size == 0:
+        h_low = h_vert + np.maximum(np.maximum(dz0, dz1), dz2)  # deepest corner below the bed
+        sel = np.flatnonzero(h_low > 0.0)
+        if sel.size == 0:
             return None
-        sel = near_bed[kept]
         idx = cand[sel]
         h_vert = h_vert[sel]
-        h_low = h_low[kept]
-        table, dz0, dz1, dz2 = table[kept], dz0[kept], dz1[kept], dz2[kept]
+        h_low = h_low[sel]
         # the buried part of each panel, exactly (bed level under the centroid, plane panel):
         # area fraction, body-x/y extent and mean depth; continuous in the pose, and free of
         # the whole-panel overshoot that made the strip widths converge only as O(panel size)
-        rows = table.T  # (12, m): centroid x y z, then x y z of the three corner offsets
-        corner_h = np.vstack((dz0, dz1, dz2))
+        rows = table[sel].T  # (12, m): centroid x y z, then x y z of the three corner offsets
+        corner_h = np.vstack((dz0[sel], dz1[sel], dz2[sel]))
         corner_h += h_vert
         corner_x = rows[3:12:3] + rows[0]
         corner_y = rows[4:12:3] + rows[1]
@@ -1102,9 +1090,8 @@ class SoftSeabed:
         yield_distance = self.mobilisation * geo["b_max"]
         excess = depth - self.plastic[idx] - yield_distance
         flowing = excess > 0.0
-        if flowing.any():
-            self.plastic[idx[flowing]] = depth[flowing] - yield_distance
-            self._history_version += 1
+        self.plastic[idx[flowing]] = depth[flowing] - yield_distance
+        self._history_version += 1
 
     # --- state -------------------------------------------------------------------------
     def get_state(self) -> dict[str, Any]:

@@ -11,11 +11,13 @@ given at every step. Then, in interleaved rounds (median of ``--rounds``):
   now (the golden section with F_H written out at each evaluation) against the baseline (the
   same golden section calling F_H as a nested function, the code before);
 - the structure's ``force`` + ``update`` replayed on the 2000 recorded steps;
-- the ship's ``advance`` over one macro step with the recorded loads: now (RK4 stages of the
-  12 kinematic states) against the baseline (the stages of all 16 states, the code before).
+- the ship's ``advance`` over one macro step with the recorded loads (no baseline: the RK4 is
+  unchanged; its share of a step, for comparison).
 
 Each baseline runs on the same model object and must give the same values bit for bit (the
-script stops otherwise). Figures: docs/performance.md §11.
+script stops otherwise). Two byte-identical rewrites of the ship's RK4 were measured and not
+kept: 16-element numpy arrays for the stages (118 against 90 us per step: slower), and
+stages of the 12 kinematic states only (ratio 1.00). Figures: docs/performance.md §11.
 """
 
 from __future__ import annotations
@@ -81,33 +83,6 @@ def split_angle_baseline(self, tear: float, other: float, cos_g: float) -> float
     return theta
 
 
-def advance_baseline(self, duration, rudder_angle, thrust_ratio, loads, on_substep=None):
-    """``ShipModel.advance`` with constant loads as it was (RK4 stages of all 16 states)."""
-    n = max(1, math.ceil(duration / self._max_step - 1e-9))
-    h = duration / n
-    control = (
-        math.sin(rudder_angle),
-        math.cos(rudder_angle),
-        self.coefficients.thrust_nominal * thrust_ratio,
-    )
-    rates = self._rates
-    x = self._x
-    hh = 0.5 * h
-    h6 = h / 6.0
-    flat = ship_model._flatten_constant(loads)
-    for _ in range(n):
-        k1 = rates(x, flat, control)
-        y = [a + hh * b for a, b in zip(x, k1)]
-        k2 = rates(y, flat, control)
-        y = [a + hh * b for a, b in zip(x, k2)]
-        k3 = rates(y, flat, control)
-        y = [a + h * b for a, b in zip(x, k3)]
-        k4 = rates(y, flat, control)
-        x = [a + h6 * (b1 + 2.0 * (b2 + b3) + b4) for a, b1, b2, b3, b4 in zip(x, k1, k2, k3, k4)]
-        self._x = x
-        self.time += h
-
-
 def record():
     """The structure's split-angle calls and steps, the ship's states and loads, of one run."""
     scenario = load_scenario(ROCK).with_values({"master.direct_coupling": "macro_step"})
@@ -156,7 +131,6 @@ def main(argv: list[str] | None = None) -> int:
     system, calls, steps, ship_steps = record()
     structure, ship = system.structure, system.ship
     baseline_search = types.MethodType(split_angle_baseline, structure)
-    baseline_advance = types.MethodType(advance_baseline, ship)
 
     def searches(fn):
         out = []
@@ -191,7 +165,6 @@ def main(argv: list[str] | None = None) -> int:
             searches(baseline_search),
         ),
         "structure force": (replay_structure(False), replay_structure(True)),
-        "ship state": (replay_ship(ship.advance), replay_ship(baseline_advance)),
     }
     for name, (now, before) in checks.items():
         if now != before:
@@ -215,25 +188,29 @@ def main(argv: list[str] | None = None) -> int:
         ),
         "ship advance, one macro step": (
             lambda: replay_ship(ship.advance),
-            lambda: replay_ship(baseline_advance),
+            None,
             len(ship_steps),
         ),
     }
     results = {name: ([], []) for name in rows}
     for _ in range(args.rounds):
         for name, (now, before, count) in rows.items():
-            results[name][1].append(timed(before, count))
+            if before is not None:
+                results[name][1].append(timed(before, count))
             results[name][0].append(timed(now, count))
     print(f"{platform.processor() or platform.machine()}, Python {platform.python_version()}, "
           f"load average {os.getloadavg()[0]:.2f}; median of {args.rounds} interleaved rounds")  # fmt: skip
     print(f"{'':38s} {'now us':>8s} {'before us':>10s} {'before/now':>11s}")
     for name, (now, before) in results.items():
+        if not before:
+            print(f"{name:38s} {statistics.median(now):8.2f}")
+            continue
         ratios = [b / a for a, b in zip(now, before)]
         print(
             f"{name:38s} {statistics.median(now):8.2f} {statistics.median(before):10.2f} "
             f"{statistics.median(ratios):11.2f}"
         )
-    print("results: bit-identical to the baseline (split angles, structure forces, ship states)")
+    print("results: bit-identical to the baseline (split angles, structure forces)")
     return 0
 
 

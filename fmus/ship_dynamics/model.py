@@ -306,12 +306,11 @@ class ShipModel:
             flat_of = _flatten_loads
             for _ in range(n):
                 k1 = rates(x, flat_of(loads, x), control)
-                x12 = x[:12]  # the stages need eta and nu only (the rates read no more)
-                y = [a + hh * b for a, b in zip(x12, k1)]
+                y = [a + hh * b for a, b in zip(x, k1)]
                 k2 = rates(y, flat_of(loads, y), control)
-                y = [a + hh * b for a, b in zip(x12, k2)]
+                y = [a + hh * b for a, b in zip(x, k2)]
                 k3 = rates(y, flat_of(loads, y), control)
-                y = [a + h * b for a, b in zip(x12, k3)]
+                y = [a + h * b for a, b in zip(x, k3)]
                 k4 = rates(y, flat_of(loads, y), control)
                 x = [
                     a + h6 * (b1 + 2.0 * (b2 + b3) + b4)
@@ -325,14 +324,11 @@ class ShipModel:
         flat = _flatten_constant(loads)
         for _ in range(n):
             k1 = rates(x, flat, control)
-            # the stages carry eta and nu only: the rates read no more of the state (the four
-            # energy accumulators are integrated by the final combination alone)
-            x12 = x[:12]
-            y = [a + hh * b for a, b in zip(x12, k1)]
+            y = [a + hh * b for a, b in zip(x, k1)]
             k2 = rates(y, flat, control)
-            y = [a + hh * b for a, b in zip(x12, k2)]
+            y = [a + hh * b for a, b in zip(x, k2)]
             k3 = rates(y, flat, control)
-            y = [a + h * b for a, b in zip(x12, k3)]
+            y = [a + h * b for a, b in zip(x, k3)]
             k4 = rates(y, flat, control)
             x = [
                 a + h6 * (b1 + 2.0 * (b2 + b3) + b4) for a, b1, b2, b3, b4 in zip(x, k1, k2, k3, k4)

@@ -560,6 +560,10 @@ class SoftSeabed:
         )
         #: plastic offset U_p of each panel (internal order) of the bearing loading law [m]
         self.plastic = np.zeros(self.n_panels)
+        #: the last reaction and what it was computed from (a ``velocity_jacobian`` at the pose
+        #: of the last evaluate reuses it); the history's version, counted up by every commit
+        self._last_reaction: tuple[Any, ...] | None = None
+        self._history_version = 0
 
     @property
     def centroids(self) -> np.ndarray:
@@ -758,6 +762,15 @@ class SoftSeabed:
         geo = self._contact(np.asarray(rotation, float), np.asarray(position_earth, float))
         if geo is None:
             return None, {}
+        last = self._last_reaction
+        if (
+            last is not None
+            and last[0] is geo
+            and last[1] == self._history_version
+            and np.array_equal(last[2], nu)
+            and np.array_equal(last[3], nu_dot)
+        ):
+            return geo, last[4]  # the same pose, velocities and history (velocity_jacobian)
         idx = geo["idx"]
         n = geo["normals"]
         nx, ny, nz = n[:, 0], n[:, 1], n[:, 2]
@@ -822,6 +835,7 @@ class SoftSeabed:
                         p_dilatancy, cavitation_suction(geo["depth"], self.rho_g)
                     )
                 p_pore = half_width * (self.pore_inertia * ab + drag_bed * vb) + p_dilatancy
+        p_raw = p_pore
         p_pore = np.maximum(p_pore, 0.0)
 
         # drained rupture: bearing under bottom panels, passive pressure on the others
@@ -843,7 +857,7 @@ class SoftSeabed:
         fx = fric * tx - pa * nx
         fy = fric * ty - pa * ny
         fz = fric * tz - pa * nz
-        return geo, {
+        out = {
             "f": (fx, fy, fz),
             "r": (rx, ry, rz),
             "area": area,
@@ -854,7 +868,20 @@ class SoftSeabed:
             "fric": fric,
             "t": (tx, ty, tz),
             "s_gamma": s_gamma,
+            # for ``velocity_jacobian``
+            "v_n": v_n,
+            "ub_dot": ub_dot,
+            "p_raw": p_raw,
+            "release": release,
         }
+        self._last_reaction = (
+            geo,
+            self._history_version,
+            np.array(nu, dtype=float),
+            np.array(nu_dot, dtype=float),
+            out,
+        )
+        return geo, out
 
     def evaluate(
         self,
@@ -884,6 +911,103 @@ class SoftSeabed:
         total_area = area.sum()
         point = np.array((area @ rx, area @ ry, area @ rz)) / total_area
         return force, moment, float(geo["h_low"].max()), point, True
+
+    def velocity_jacobian(
+        self,
+        rotation: np.ndarray,
+        position_earth: np.ndarray,
+        nu: np.ndarray,
+        nu_dot: np.ndarray,
+    ) -> np.ndarray:
+        """C = -d(force, moment)/d(nu) of ``evaluate`` at a pose (6 x 6, rows Fx Fy Fz Mx My
+        Mz, columns u v w p q r; no state change): the soil reaction's damping, for a
+        ship that integrates it implicitly (docs/theory.md §5.5). Analytic in the velocity
+        terms: the pore pressure's Darcy and Engelund terms (every drive and option), the
+        side pressure's release, Coulomb friction; the acceleration terms (the added-mass
+        analogy's and the omega x v_i of a_i) are left out, as are the switches (a panel whose
+        pore pressure is clipped at 0 contributes no pore derivative). Zero out of contact."""
+        geo, out = self._reaction(rotation, position_earth, nu, nu_dot)
+        if geo is None:
+            return np.zeros((6, 6))
+        n = geo["normals"]
+        e = -geo["bed_normal_body"]  # into the soil
+        cos_a = geo["into_soil"]
+        half_width = 0.5 * geo["width"]
+        v_n, ub_dot = out["v_n"], out["ub_dot"]
+        darcy = self.rho_g / self.permeability
+        resistivity = self.rho_g * self.nonlinear_factor
+        # d p_pore / d v_i = alpha n + beta e (p is linear in v_n = n.v_i and U_b' = e.v_i,
+        # apart from Engelund's b |w_a| w_a)
+        drive = self.pore_drive
+        if drive == "bed_normal":
+            inflow = ub_dot * cos_a
+            drag = darcy + resistivity * np.maximum(inflow, 0.0)
+            beta = half_width * cos_a * (drag + resistivity * np.maximum(inflow, 0.0))
+            beta[cos_a <= 0.0] = 0.0
+            alpha = np.zeros_like(beta)
+        elif drive == "hull_normal":
+            engelund = resistivity * np.maximum(v_n, 0.0)
+            alpha = half_width * (darcy + 2.0 * engelund)
+            beta = np.zeros_like(alpha)
+        else:
+            vb = ub_dot * cos_a
+            along = self.tan_dilation * np.minimum(geo["burial"], half_width)
+            if self.own_flow_velocity:
+                bed = half_width * (darcy + 2.0 * resistivity * np.maximum(vb, 0.0))
+                slip = self.tan_dilation * np.maximum(v_n - vb, 0.0)
+                plough = along * (darcy + 2.0 * resistivity * slip)
+                d_bed_n = np.zeros_like(bed)
+                d_plough_n = np.zeros_like(plough)
+            else:  # one Engelund factor at the panel's v_n, d(b max(v_n, 0))/dv = b n
+                engelund = resistivity * np.maximum(v_n, 0.0)
+                bed = half_width * (darcy + engelund)
+                plough = along * (darcy + engelund)
+                d_bed_n = half_width * vb * resistivity * (v_n > 0.0)
+                d_plough_n = along * (v_n - vb) * resistivity * (v_n > 0.0)
+            if self.cavitation_limit:  # a capped ploughing term does not vary
+                p_dil = out["p_dilatancy"]
+                capped = p_dil >= cavitation_suction(geo["depth"], self.rho_g)
+                plough = np.where(capped, 0.0, plough)
+                d_plough_n = np.where(capped, 0.0, d_plough_n)
+            # term 1: bed * v_b, v_b = cos_a e.v; term 2: plough * (v_n - v_b)
+            alpha = plough + d_bed_n + d_plough_n
+            beta = (bed - plough) * cos_a
+        loaded = out["p_raw"] > 0.0
+        alpha = np.where(loaded, alpha, 0.0)
+        beta = np.where(loaded, beta, 0.0)
+        # side pressure released over v_n in (-v_reg, 0): d sigma/d v_n = gamma K h / v_reg
+        release = out["release"]
+        side_rate = (self.gamma * self.k_gamma / self.v_reg) * geo["h_vert"]
+        alpha = alpha + np.where(~geo["bottom"] & (release > 0.0) & (release < 1.0), side_rate, 0.0)
+        area = out["area"]
+        # g = d(pa)/d(v_i), the panel's total normal force
+        g = (area * alpha)[:, None] * n + (area * beta)[:, None] * e
+        t = np.stack(out["t"], axis=1)
+        inv_s = 1.0 / np.sqrt(np.einsum("ij,ij->i", t, t) + self.v_reg * self.v_reg)
+        fric = out["fric"]  # -mu pa / S
+        # per panel d f_i/d v_i = -(n + mu t/S) g^T + k t t^T + fric (I - n n^T), k = mu pa/S^3;
+        # v_i = v + omega x r_i, so d v_i/d omega = -[r_i]x and x^T (-[r]x) = (r x x)^T, and
+        # the moments r_i x f_i take [r_i]x on the left; every sum is a 3 x 3 product
+        lead = n + (self.mu * inv_s)[:, None] * t
+        kt = (self.mu * out["pa"] * inv_s**3)[:, None] * t
+        fn = fric[:, None] * n
+        r = np.stack(out["r"], axis=1)
+        rg, rt, rn, rl = np.cross(r, g), np.cross(r, t), np.cross(r, n), np.cross(r, lead)
+        rkt, rfn = np.cross(r, kt), np.cross(r, fn)
+        fr = fric @ r
+        fr_cross = np.array(((0.0, -fr[2], fr[1]), (fr[2], 0.0, -fr[0]), (-fr[1], fr[0], 0.0)))
+        c = np.empty((6, 6))
+        c[0:3, 0:3] = -lead.T @ g + kt.T @ t + fric.sum() * np.eye(3) - fn.T @ n
+        c[0:3, 3:6] = -lead.T @ rg + kt.T @ rt - fr_cross - fn.T @ rn
+        c[3:6, 0:3] = -rl.T @ g + rkt.T @ t + fr_cross - rfn.T @ n
+        c[3:6, 3:6] = (
+            -rl.T @ rg
+            + rkt.T @ rt
+            + (fric @ np.einsum("ij,ij->i", r, r)) * np.eye(3)
+            - (fric[:, None] * r).T @ r
+            - rfn.T @ rn
+        )
+        return -c
 
     def components(
         self,
@@ -967,6 +1091,7 @@ class SoftSeabed:
         excess = depth - self.plastic[idx] - yield_distance
         flowing = excess > 0.0
         self.plastic[idx[flowing]] = depth[flowing] - yield_distance
+        self._history_version += 1
 
     # --- state -------------------------------------------------------------------------
     def get_state(self) -> dict[str, Any]:
@@ -986,3 +1111,4 @@ class SoftSeabed:
         if panels.size:
             plastic[inverse[panels]] = np.asarray(state["plastic_offset"], dtype=float)
         self.plastic = plastic
+        self._history_version += 1

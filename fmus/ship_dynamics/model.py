@@ -274,8 +274,9 @@ class ShipModel:
         """Advance by ``duration`` s with RK4 sub-steps <= max_internal_step.
 
         ``loads``: (contact_force, contact_point, external_force, external_moment), body frame,
-        optionally followed by the further contacts' ((force, point), ...), held constant; or a callable ``loads(eta, nu)`` returning that tuple, evaluated at
-        every RK stage. ``on_substep(eta, nu, h)`` is called after each sub-step.
+        optionally followed by the further contacts' ((force, point), ...), held constant; or
+        a callable ``loads(eta, nu)`` returning that tuple, evaluated at every RK stage.
+        ``on_substep(eta, nu, h)`` is called after each sub-step.
 
         ``damping`` (constant loads only): C = -d(external force, moment)/d(nu), 6 x 6 (rows
         X Y Z K M N, columns u v w p q r), of the external loads at the start of the step. The
@@ -347,7 +348,7 @@ class ShipModel:
         velocities (``advance``'s ``damping``), and the sub-step count for its stiffest mode."""
         rate = float(np.abs(np.linalg.eigvals(np.linalg.solve(self.mass_matrix, damping))).max())
         n = max(n, math.ceil(2.0 * duration * rate - 1e-9))
-        force, point, external_force, external_moment = loads
+        force, point, external_force, external_moment, *further = loads
         held = np.concatenate(
             (np.asarray(external_force, float), np.asarray(external_moment, float))
         )
@@ -355,7 +356,7 @@ class ShipModel:
 
         def linearised(eta: np.ndarray, nu: np.ndarray) -> Loads:
             f = held - damping @ (nu - nu0)
-            return force, point, f[0:3], f[3:6]
+            return (force, point, f[0:3], f[3:6], *further)
 
         return linearised, n
 

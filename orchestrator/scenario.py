@@ -201,8 +201,8 @@ class Scenario:
     hydrostatics: dict[str, Any] | None = None
     #: the rocks of [[seabed.rock]] (empty for the single rock of the rock_* keys)
     rocks: list[RockContact] = field(default_factory=list)
-    #: the wiring of several contacts (``coupling.contact_groups``), applied before the
-    #: scenario's own [connections]
+    #: the wiring the scenario makes itself (several contacts, ``coupling.contact_groups``;
+    #: a soft bed's damping to the ship), applied before the scenario's own [connections]
     contact_remove: list[str] = field(default_factory=list)
     contact_add: list[str] = field(default_factory=list)
 
@@ -1616,6 +1616,36 @@ def _warn_about_rocks(
             )
 
 
+def _generated_wiring(
+    specs: list[FmuSpec], rocks: list[RockContact]
+) -> tuple[list[str], list[str]]:
+    """(remove, add) that the scenario itself makes to the default wiring: a soft bed's damping
+    matrix to the ship (``_damping_wiring``), and the several-contact wiring of
+    [[seabed.rock]] (``coupling.contact_groups``)."""
+    remove, add = _contact_wiring(specs, rocks)
+    return remove, add + _damping_wiring(specs)
+
+
+def _damping_wiring(specs: list[FmuSpec]) -> list[str]:
+    """``Seabed.soil_damping_<row>_<col> -> ShipDynamics.external_damping_<row>_<col>`` when the
+    bed is soft and both ends have the ports: the ship then integrates the soil's stiff
+    pore-pressure damper over the step instead of holding it (docs/theory.md §5.8). Not made
+    for a rock, whose damping is zero: it would only add 72 exchanges per step."""
+    bed = next((s for s in specs if s.role == "seabed"), None)
+    ship = next((s for s in specs if s.role == "ship"), None)
+    if bed is None or ship is None or bed.complete.get("seabed_type") != "soft":
+        return []
+    out = []
+    for name, v in bed.variables.items():
+        if v.causality != "output" or not name.startswith("soil_damping_"):
+            continue
+        target = "external_damping_" + name[len("soil_damping_") :]
+        port = ship.variables.get(target)
+        if port is not None and port.causality == "input":
+            out.append(f"{bed.name}.{name} -> {ship.name}.{target}")
+    return out
+
+
 def _contact_wiring(specs: list[FmuSpec], rocks: list[RockContact]) -> tuple[list[str], list[str]]:
     """(remove, add) of the several-contact wiring (``coupling.contact_groups``); nothing for
     a scenario without [[seabed.rock]]."""
@@ -1714,7 +1744,7 @@ def parse_scenario(data: Mapping[str, Any], path: Path | str | None = None) -> S
             raise ctx.error(f"connections.{key}", value, 'a list of "A.output -> B.input" strings')
         for text in value:
             _check_connection_text(ctx, f"connections.{key}", text, names)
-    contact_remove, contact_add = _contact_wiring(specs, rocks) if default_wiring else ([], [])
+    contact_remove, contact_add = _generated_wiring(specs, rocks) if default_wiring else ([], [])
     _check_graph(ctx, specs, contact_add + list(add), contact_remove + list(remove), default_wiring)
     if master.order is not None and sorted(master.order) != sorted(names):
         raise ctx.error(

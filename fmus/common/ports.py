@@ -77,6 +77,24 @@ def contact_slot_inputs() -> tuple[Variable, ...]:
     return tuple(out)
 
 
+#: the load components (rows) and body velocities (columns) of an external load's damping
+#: matrix C = -d(force, moment)/d(nu) (docs/theory.md §5.8)
+DAMPING_ROWS = ("fx", "fy", "fz", "mx", "my", "mz")
+DAMPING_COLUMNS = ("u", "v", "w", "p", "q", "r")
+
+
+def damping_ports(stem: str) -> tuple[tuple[str, str], ...]:
+    """(name, unit) of the 36 entries of a damping matrix, row by row: ``<stem>_fz_w`` is
+    -d F_z / d w [N.s/m]; force rows over angular columns are in N.s/rad, moment rows in N.s
+    over linear and N.m.s/rad over angular columns."""
+    out = []
+    for i, row in enumerate(DAMPING_ROWS):
+        for j, column in enumerate(DAMPING_COLUMNS):
+            unit = ("N.s/m", "N.s/rad", "N.s", "N.m.s/rad")[2 * (i >= 3) + (j >= 3)]
+            out.append((f"{stem}_{row}_{column}", unit))
+    return tuple(out)
+
+
 _VELOCITY = "velocity of the hull material point at the contact relative to the seabed"
 
 #: inputs of every structural FMU (BottomStructure, TabulatedStructure, a user's own)

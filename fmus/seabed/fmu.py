@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from ..common.fmi.fmu_base import GroundsimSlave
-from .model import SeabedModel, SeabedOutputs
+from .model import DAMPING_NAMES, SeabedModel, SeabedOutputs
 from .model_card import CARD
 from .parameters import INPUT_NAMES, VARIABLES
 
@@ -46,6 +46,8 @@ class Seabed(GroundsimSlave):
         self._velocity = self.refs("contact_velocity_x", "contact_velocity_y", "contact_velocity_z")
         self._force = self.refs("soil_force_x", "soil_force_y", "soil_force_z")
         self._moment = self.refs("soil_moment_x", "soil_moment_y", "soil_moment_z")
+        self._damping = self.refs(*DAMPING_NAMES)
+        self._written_damping: Any = None
 
     def create_model(self, parameters: dict[str, Any]) -> SeabedModel:
         return SeabedModel(parameters)
@@ -71,6 +73,11 @@ class Seabed(GroundsimSlave):
             values[refs[0]] = x
             values[refs[1]] = y
             values[refs[2]] = z
+        damping = self.model.damping
+        if damping is not self._written_damping:  # a new matrix (zero stays zero: no writes)
+            for ref, c in zip(self._damping, damping.ravel().tolist()):
+                values[ref] = c
+            self._written_damping = damping
 
     def update_outputs(self) -> None:
         # at the end of initialisation the initial pose starts the history; at any later call

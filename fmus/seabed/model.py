@@ -35,7 +35,7 @@ from .contact_search import (
     Underside,
     combine_flank,
 )
-from .parameters import VARIABLES
+from .parameters import DAMPING_OUTPUTS, VARIABLES
 from .pedersen1994 import Pedersen1994Soil
 from .soft_soil import SoftSeabed
 
@@ -89,8 +89,16 @@ class SeabedOutputs:
     soil_moment: np.ndarray
 
 
-def outputs_by_name(out: SeabedOutputs, soil_work: float) -> dict[str, float | bool]:
-    """The FMU's output ports (names of ``parameters.OUTPUTS``) from ``out``."""
+#: names of the damping outputs, row by row (``parameters.DAMPING_OUTPUTS``)
+DAMPING_NAMES = tuple(v.name for v in DAMPING_OUTPUTS)
+_NO_DAMPING = np.zeros((6, 6))
+
+
+def outputs_by_name(
+    out: SeabedOutputs, soil_work: float, damping: np.ndarray = _NO_DAMPING
+) -> dict[str, float | bool]:
+    """The FMU's output ports (names of ``parameters.OUTPUTS``) from ``out``, ``soil_work``
+    and the soil's ``damping`` matrix (``SeabedModel.damping``)."""
     (px, py, pz), (vx, vy, vz) = out.contact_point.tolist(), out.contact_velocity.tolist()
     (fx, fy, fz), (mx, my, mz) = out.soil_force.tolist(), out.soil_moment.tolist()
     return {
@@ -110,6 +118,7 @@ def outputs_by_name(out: SeabedOutputs, soil_work: float) -> dict[str, float | b
         "soil_moment_y": my,
         "soil_moment_z": mz,
         "soil_work": float(soil_work),
+        **dict(zip(DAMPING_NAMES, np.asarray(damping, dtype=float).ravel().tolist())),
     }
 
 
@@ -177,6 +186,10 @@ class SeabedModel:
         self._power = 0.0
         self._nu_prev: list[float] | None = None
         self._nu_dot = np.zeros(6)
+        #: C = -d(soil force, moment)/d(nu) at the last committed pose (6 x 6; zero for a rock,
+        #: out of contact and for the closed-form soil model): the ship's implicit damper
+        self.damping = _NO_DAMPING
+        self._jacobian = getattr(self.soil, "velocity_jacobian", None)
 
     @property
     def grid(self) -> ContactGrid:
@@ -254,7 +267,7 @@ class SeabedModel:
     def outputs(self, eta: np.ndarray, nu: np.ndarray) -> dict[str, float | bool]:
         """Every FMU output by its port name (docs/ports.md section 2.2 + ``soil_work``) at a pose,
         without changing state: the direct mode's record of what the FMU would output."""
-        return outputs_by_name(self.evaluate(eta, nu), self.soil_work)
+        return outputs_by_name(self.evaluate(eta, nu), self.soil_work, self.damping)
 
     # --- history ------------------------------------------------------------------------
     @property
@@ -277,7 +290,17 @@ class SeabedModel:
             )
         self._power = float(out.soil_force @ nu[:3] + out.soil_moment @ nu[3:])
         self._nu_prev = nu.tolist()
+        self._update_damping(eta, nu, out)
         return out
+
+    def _update_damping(self, eta: np.ndarray, nu: np.ndarray, out: SeabedOutputs) -> None:
+        """The soil's damping matrix at the committed pose (zero without soil contact)."""
+        if self._jacobian is None or not out.in_contact:
+            self.damping = _NO_DAMPING
+            return
+        rotation = rotation_body_to_earth(float(eta[3]), float(eta[4]), float(eta[5]))
+        position = np.array([float(eta[0]), float(eta[1]), float(eta[2])])
+        self.damping = self._jacobian(rotation, position, nu, self._nu_dot)
 
     def commit(self, eta: np.ndarray, nu: np.ndarray, dt: float) -> SeabedOutputs:
         """Accept the pose at the end of a step of length ``dt`` [s]: update the acceleration
@@ -298,6 +321,7 @@ class SeabedModel:
         position = np.array([float(eta[0]), float(eta[1]), float(eta[2])])
         self.soil.commit(rotation, position, nu, self._nu_dot, dt)
         self._nu_prev = nu.tolist()
+        self._update_damping(eta, nu, out)
         return out
 
     def get_state(self) -> dict[str, Any]:
@@ -307,6 +331,7 @@ class SeabedModel:
             "nu_prev": None if self._nu_prev is None else [float(x) for x in self._nu_prev],
             "nu_dot": self._nu_dot.tolist(),
             "soil": None if self.soil is None else self.soil.get_state(),
+            "damping": np.asarray(self.damping, dtype=float).ravel().tolist(),
         }
 
     def set_state(self, state: Mapping[str, Any]) -> None:
@@ -317,3 +342,5 @@ class SeabedModel:
         self._nu_dot = np.array(state["nu_dot"], dtype=float)
         if self.soil is not None:
             self.soil.set_state(state["soil"])
+        damping = np.array(state["damping"], dtype=float).reshape(6, 6)
+        self.damping = damping if damping.any() else _NO_DAMPING

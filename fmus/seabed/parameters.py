@@ -18,7 +18,7 @@ from typing import Any
 
 from ..common.hull import HULL_GEOMETRY_PARAMETERS
 from ..common.hull_mesh import hull_mesh_bytes, hull_surface_area
-from ..common.ports import pose_inputs
+from ..common.ports import damping_ports, pose_inputs
 from ..common.rock_geometry import rock_parameters, rock_shape_parameters
 from ..common.variables import (
     SHIP_BREADTH_MAX,
@@ -191,6 +191,21 @@ OUTPUTS: tuple[Variable, ...] = (
         "(trapezoidal rule over the committed steps; 0 for rock)",
     ),
 )
+#: the soil reaction's damping matrix C = -d(soil force, moment)/d(nu) at the committed pose
+#: (docs/theory.md §5.8): the ship integrates the stiff pore-pressure damper with itself
+#: instead of holding the force over the step. Zero for a rock, out of contact and with
+#: soil_model = "pedersen1994". After the other outputs: every earlier variable keeps its
+#: value reference.
+DAMPING_OUTPUTS: tuple[Variable, ...] = tuple(
+    real_output(
+        name,
+        unit,
+        f"soil reaction damping -d {name.split('_')[2]} / d {name.split('_')[3]} at the last "
+        "committed pose (body frame; feeds the ship's external_damping of the same ending)",
+    )
+    for name, unit in damping_ports("soil_damping")
+)
+OUTPUTS = OUTPUTS + DAMPING_OUTPUTS
 OUTPUT_NAMES = tuple(v.name for v in OUTPUTS)
 
 PARAMETERS: tuple[Variable, ...] = (

@@ -4,12 +4,13 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
 from pythonfmu.enums import Fmi2Status
 
 from ..common.fmi.fmu_base import GroundsimSlave
 from .model import ShipModel, ship_model
 from .model_card import CARD
-from .parameters import CONTACT_SLOT_INPUTS, INPUTS, OUTPUT_NAMES, VARIABLES
+from .parameters import CONTACT_SLOT_INPUTS, DAMPING_INPUTS, INPUTS, OUTPUT_NAMES, VARIABLES
 
 
 class ShipDynamics(GroundsimSlave):
@@ -33,6 +34,7 @@ class ShipDynamics(GroundsimSlave):
         slots = self.refs(*(v.name for v in CONTACT_SLOT_INPUTS))
         #: value references of contact slots 2..: (fx, fy, fz, px, py, pz) per slot
         self._slots = tuple(tuple(slots[j : j + 6]) for j in range(0, len(slots), 6))
+        self._damping = self.refs(*(v.name for v in DAMPING_INPUTS))
 
     def create_model(self, parameters: dict[str, Any]) -> ShipModel:
         model = ship_model(parameters)
@@ -61,6 +63,11 @@ class ShipDynamics(GroundsimSlave):
         ]
         if further:
             loads = (*loads, further)
-        self.model.advance(step_size, v[i[12]], v[i[13]], loads)
+        damping = [v[ref] for ref in self._damping]
+        if any(damping):  # a stiff external damper (a soft bed): integrated with the ship
+            matrix = np.array(damping, dtype=float).reshape(6, 6)
+            self.model.advance(step_size, v[i[12]], v[i[13]], loads, damping=matrix)
+        else:
+            self.model.advance(step_size, v[i[12]], v[i[13]], loads)
         for ref, x in zip(self._out, self.model.output_values()):
             v[ref] = x

@@ -16,7 +16,7 @@ from typing import Any
 
 from ..common.constants import SEAWATER_DENSITY
 from ..common.hull import HULL_GEOMETRY_PARAMETERS
-from ..common.ports import contact_slot_inputs, pose_outputs
+from ..common.ports import contact_slot_inputs, damping_ports, pose_outputs
 from ..common.variables import (
     SHIP_BREADTH_MAX,
     SHIP_DRAUGHT_MAX,
@@ -487,6 +487,21 @@ OUTPUTS: tuple[Variable, ...] = (
 #: earlier variable keeps its value reference
 CONTACT_SLOT_INPUTS: tuple[Variable, ...] = contact_slot_inputs()
 
-VARIABLES: tuple[Variable, ...] = PARAMETERS + INPUTS + OUTPUTS + CONTACT_SLOT_INPUTS
+#: the external load's damping matrix C = -d(external force, moment)/d(nu) (a soft bed's
+#: soil_damping): with it the ship integrates the external load as F - C (nu - nu_start)
+#: over the step instead of holding it (docs/theory.md §5.8); all zero: held, as before
+DAMPING_INPUTS: tuple[Variable, ...] = tuple(
+    real_input(
+        name,
+        unit,
+        f"damping -d {name.split('_')[2]} / d {name.split('_')[3]} of the external load at "
+        "the step's start (body frame)",
+    )
+    for name, unit in damping_ports("external_damping")
+)
+
+VARIABLES: tuple[Variable, ...] = (
+    PARAMETERS + INPUTS + OUTPUTS + CONTACT_SLOT_INPUTS + DAMPING_INPUTS
+)
 
 assert tuple(v.name for v in OUTPUTS) == OUTPUT_NAMES

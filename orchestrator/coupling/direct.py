@@ -153,7 +153,7 @@ class DirectSystem:
         ship_name, seabed_name, structure_name = self.instance_names
         values = {f"{ship_name}.{k}": float(v) for k, v in self.ship.outputs().items()}
         if seabed is not None:
-            seabed_out = outputs_by_name(seabed, self.seabed.soil_work)
+            seabed_out = outputs_by_name(seabed, self.seabed.soil_work, self.seabed.damping)
         else:
             seabed_out = self.seabed.outputs(self.ship.eta, self.ship.nu)
         values.update({f"{seabed_name}.{k}": float(v) for k, v in seabed_out.items()})
@@ -163,7 +163,7 @@ class DirectSystem:
             )
         for i, c in enumerate(self.contacts):
             if further_outputs is not None:
-                out = outputs_by_name(further_outputs[i], c.seabed.soil_work)
+                out = outputs_by_name(further_outputs[i], c.seabed.soil_work, c.seabed.damping)
             else:
                 out = c.seabed.outputs(self.ship.eta, self.ship.nu)
             values.update({f"{c.seabed_name}.{k}": float(v) for k, v in out.items()})
@@ -305,7 +305,9 @@ def simulate_macro_step(
                 tuple(float(x) for x in s.soil_force),
                 tuple(float(x) for x in s.soil_moment),
             )
-        ship.advance(h, rudder, thrust, loads)
+        # a soft bed's damping matrix, as the FMI wiring passes it (zero: the loads are held)
+        damping = seabed.damping if seabed.damping.any() else None
+        ship.advance(h, rudder, thrust, loads, damping=damping)
         s = seabed.commit(ship.eta, ship.nu, h)
         if structure is not None:
             force = structure.force(s.penetration, s.contact_point, s.contact_velocity)

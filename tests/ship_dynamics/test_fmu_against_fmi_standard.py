@@ -18,6 +18,7 @@ from fmpy.fmi2 import (
 )
 from groundsim.fmus.ship_dynamics.parameters import (
     CONTACT_SLOT_INPUTS,
+    DAMPING_INPUTS,
     INPUTS,
     OUTPUT_NAMES,
     PARAMETERS,
@@ -95,7 +96,7 @@ def test_fmu_passes_validation(fmu_path):
     md = read_model_description(str(fmu_path))
     names = [v.name for v in md.modelVariables]
     expected = [v.name for v in PARAMETERS + INPUTS] + list(OUTPUT_NAMES)
-    expected += [v.name for v in CONTACT_SLOT_INPUTS]  # after the outputs: earlier VRs kept
+    expected += [v.name for v in CONTACT_SLOT_INPUTS + DAMPING_INPUTS]  # after the outputs
     assert names == expected
     assert md.modelName == "ShipDynamics"
     experiment = md.defaultExperiment

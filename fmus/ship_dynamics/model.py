@@ -48,6 +48,11 @@ LoadsFunction = Callable[[np.ndarray, np.ndarray], Loads]
 SubstepCallback = Callable[[np.ndarray, np.ndarray, float], None]
 
 _STATE_SIZE = 16  # eta (6), nu (6), dissipation, propulsion, contact, external work
+#: h lambda_max(M^-1 C) up to which an external damper C is held over the step as given: a
+#: held step multiplies the damper's stiffest mode by 1 - h lambda, which for h lambda <= 1
+#: decays without changing sign; beyond it the mode flips every step (and grows past 2), so
+#: the ship integrates the damper with itself (docs/theory.md §5.8)
+HELD_DAMPER_LIMIT = 1.0
 
 
 def _inverse3(a: Sequence[Sequence[float]]) -> tuple[float, ...]:
@@ -279,11 +284,13 @@ class ShipModel:
         ``on_substep(eta, nu, h)`` is called after each sub-step.
 
         ``damping`` (constant loads only): C = -d(external force, moment)/d(nu), 6 x 6 (rows
-        X Y Z K M N, columns u v w p q r), of the external loads at the start of the step. The
-        ship then integrates the external loads as F_ext - C (nu - nu_start): a stiff damper
-        (the soft soil's pore pressure, docs/theory.md §5.8) is integrated with the ship
-        instead of being held, in sub-steps short enough for it (h lambda_max(M^-1 C) <= 1/2, where
-        RK4's error on the damper's decay is 5e-4 per sub-step).
+        X Y Z K M N, columns u v w p q r), of the external loads at the start of the step.
+        Where holding the loads over the step would make the damper's stiffest mode flip sign
+        (h lambda_max(M^-1 C) > ``HELD_DAMPER_LIMIT``), the ship integrates the external loads
+        as F_ext - C (nu - nu_start): a stiff damper (the soft soil's pore pressure,
+        docs/theory.md §5.8) is integrated with the ship instead of being held, in sub-steps
+        short enough for it (h lambda <= 1/2, where RK4's error on the damper's decay is 5e-4
+        per sub-step). Below the limit the loads are held, as without ``damping``.
         """
         if not duration > 0.0:
             if duration == 0.0:
@@ -343,10 +350,13 @@ class ShipModel:
 
     def _linearised_loads(
         self, loads: Loads, damping: np.ndarray, duration: float, n: int
-    ) -> tuple[LoadsFunction, int]:
+    ) -> tuple[Loads | LoadsFunction, int]:
         """The constant ``loads`` with their external part linearised in nu about the current
-        velocities (``advance``'s ``damping``), and the sub-step count for its stiffest mode."""
+        velocities (``advance``'s ``damping``), and the sub-step count for its stiffest mode;
+        the loads unchanged where holding them is monotone (h lambda <= ``HELD_DAMPER_LIMIT``)."""
         rate = float(np.abs(np.linalg.eigvals(np.linalg.solve(self.mass_matrix, damping))).max())
+        if duration * rate <= HELD_DAMPER_LIMIT:
+            return loads, n  # held over the step it decays without a sign flip: keep it held
         n = max(n, math.ceil(2.0 * duration * rate - 1e-9))
         force, point, external_force, external_moment, *further = loads
         held = np.concatenate(

@@ -942,6 +942,17 @@ def _parse_controls(ctx: _Context, table: dict[str, Any], ship: FmuSpec | None) 
     return out
 
 
+def _same_parameter(var: Variable, other: Variable | None) -> bool:
+    """Whether a parameter of another model is the same quantity (same name looked up, a
+    parameter there too, same unit): the rule by which values travel between roles."""
+    return (
+        var.causality == "parameter"
+        and other is not None
+        and other.causality == "parameter"
+        and other.unit == var.unit
+    )
+
+
 def _copy_shared(specs: list[FmuSpec], variables: dict[str, dict[str, Variable]]) -> None:
     """Fill parameters not given from earlier roles: same name (ship -> seabed -> structure,
     ship -> extra instances) and the explicit ``ALIASES``."""
@@ -965,13 +976,7 @@ def _copy_shared(specs: list[FmuSpec], variables: dict[str, dict[str, Variable]]
                     continue
                 if name in HULL_GEOMETRY_NAMES and name not in src.parameters:
                     continue  # a hull key travels only when given (``_share_hull``)
-                other = src_vars.get(name)
-                if (
-                    other is not None
-                    and other.causality == "parameter"
-                    and other.unit == var.unit
-                    and name in src.complete
-                ):
+                if _same_parameter(var, src_vars.get(name)) and name in src.complete:
                     spec.parameters[name] = src.complete[name]
         for (role, name), (src_role, src_name) in ALIASES.items():
             src = by_role.get(src_role)
@@ -1465,12 +1470,8 @@ def _expand_rocks(
     if structure.fmu_path is None:  # what _copy_shared gave the structure from the seabed
         ship_given = set(ship.complete) if ship is not None else set()
         for name, var in structure.variables.items():
-            other = seabed_vars.get(name)
             if (
-                var.causality == "parameter"
-                and other is not None
-                and other.causality == "parameter"
-                and other.unit == var.unit
+                _same_parameter(var, seabed_vars.get(name))
                 and name not in given_structure
                 and name not in ship_given
             ):

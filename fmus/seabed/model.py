@@ -122,6 +122,12 @@ def outputs_by_name(
     }
 
 
+def _earth_pose(eta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(body-to-earth rotation, body origin in the earth frame) of a pose ``eta``."""
+    rotation = rotation_body_to_earth(float(eta[3]), float(eta[4]), float(eta[5]))
+    return rotation, np.array([float(eta[0]), float(eta[1]), float(eta[2])])
+
+
 def build_hull(parameters: Mapping[str, Any]) -> _Hull:
     """Hull mesh (``fmus.common.hull.build_hull_mesh``) and its lazily built contact grid for
     checked ``parameters``; the last few are kept (a sweep's cases share their hull)."""
@@ -290,16 +296,19 @@ class SeabedModel:
             )
         self._power = float(out.soil_force @ nu[:3] + out.soil_moment @ nu[3:])
         self._nu_prev = nu.tolist()
-        self._update_damping(eta, nu, out)
+        if self._jacobian is not None and out.in_contact:  # touching the soil at the start
+            self._update_damping(*_earth_pose(eta), nu, out)
+        else:
+            self.damping = _NO_DAMPING
         return out
 
-    def _update_damping(self, eta: np.ndarray, nu: np.ndarray, out: SeabedOutputs) -> None:
+    def _update_damping(
+        self, rotation: np.ndarray, position: np.ndarray, nu: np.ndarray, out: SeabedOutputs
+    ) -> None:
         """The soil's damping matrix at the committed pose (zero without soil contact)."""
         if self._jacobian is None or not out.in_contact:
             self.damping = _NO_DAMPING
             return
-        rotation = rotation_body_to_earth(float(eta[3]), float(eta[4]), float(eta[5]))
-        position = np.array([float(eta[0]), float(eta[1]), float(eta[2])])
         self.damping = self._jacobian(rotation, position, nu, self._nu_dot)
 
     def commit(self, eta: np.ndarray, nu: np.ndarray, dt: float) -> SeabedOutputs:
@@ -317,11 +326,10 @@ class SeabedModel:
         if started:
             self.soil_work -= 0.5 * (self._power + power) * dt
         self._power = power
-        rotation = rotation_body_to_earth(float(eta[3]), float(eta[4]), float(eta[5]))
-        position = np.array([float(eta[0]), float(eta[1]), float(eta[2])])
+        rotation, position = _earth_pose(eta)
         self.soil.commit(rotation, position, nu, self._nu_dot, dt)
         self._nu_prev = nu.tolist()
-        self._update_damping(eta, nu, out)
+        self._update_damping(rotation, position, nu, out)
         return out
 
     def get_state(self) -> dict[str, Any]:

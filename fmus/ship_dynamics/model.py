@@ -174,6 +174,7 @@ class ShipModel:
         self._z = np.zeros(memory_size)
         #: RK4 maps of the fluid memory by sub-step length (``_memory_rk4_maps``)
         self._memory_maps: dict[float, tuple[np.ndarray, ...]] = {}
+        self._mass_matrix: np.ndarray | None = None  # M_RB + M_A, for an external damper
         if self.fluid_memory is not None:
             a, b, c = self.fluid_memory.matrices()
             self._memory_output = c
@@ -354,7 +355,9 @@ class ShipModel:
         """The constant ``loads`` with their external part linearised in nu about the current
         velocities (``advance``'s ``damping``), and the sub-step count for its stiffest mode;
         the loads unchanged where holding them is monotone (h lambda <= ``HELD_DAMPER_LIMIT``)."""
-        rate = float(np.abs(np.linalg.eigvals(np.linalg.solve(self.mass_matrix, damping))).max())
+        if self._mass_matrix is None:  # constant: built once, not at every damped step
+            self._mass_matrix = self.mass_matrix
+        rate = float(np.abs(np.linalg.eigvals(np.linalg.solve(self._mass_matrix, damping))).max())
         if duration * rate <= HELD_DAMPER_LIMIT:
             return loads, n  # held over the step it decays without a sign flip: keep it held
         n = max(n, math.ceil(2.0 * duration * rate - 1e-9))

@@ -156,70 +156,6 @@ PEDERSEN1994_PARAMETERS: tuple[Variable, ...] = (
 PEDERSEN1994_PARAMETER_NAMES = tuple(v.name for v in PEDERSEN1994_PARAMETERS)
 
 
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """a x b of 3-vectors or of rows (n, 3) (numpy's ``cross`` costs ~10 us a call)."""
-    if a.ndim == 1 and b.ndim == 1:
-        a0, a1, a2 = a.tolist()
-        b0, b1, b2 = b.tolist()
-        return np.array((a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0))
-    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
-    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
-    return np.stack((a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0), axis=-1)
-
-
-def _next(v: np.ndarray) -> np.ndarray:
-    """The next vertex of each vertex of a polygon (rows, cyclic)."""
-    return np.concatenate((v[1:], v[:1]))
-
-
-# --- closed-form geometry -----------------------------------------------------------------
-def clip_polygon(points: np.ndarray, values: np.ndarray) -> np.ndarray:
-    """The part of a convex polygon where a linear function is >= 0 (Sutherland-Hodgman with
-    one plane). ``points``: (n, 3) vertices in order; ``values``: the function at them.
-    Returns the clipped vertices (m, 3), m = 0 when nothing remains."""
-    out = []
-    n = len(points)
-    for i in range(n):
-        j = (i + 1) % n
-        fi, fj = values[i], values[j]
-        if fi >= 0.0:
-            out.append(points[i])
-        if (fi >= 0.0) != (fj >= 0.0):
-            t = fi / (fi - fj)
-            out.append(points[i] + t * (points[j] - points[i]))
-    if len(out) < 3:
-        return np.zeros((0, 3))
-    return np.array(out)
-
-
-def polygon_area_centroid(points: np.ndarray, normal: np.ndarray) -> tuple[float, np.ndarray]:
-    """Area and centroid of a plane polygon (n, 3) with unit ``normal`` (fan triangulation)."""
-    p0 = points[0]
-    a = points[1:-1] - p0
-    b = points[2:] - p0
-    cross = _cross(a, b)
-    areas = 0.5 * (cross @ normal)
-    area = float(areas.sum())
-    if area == 0.0:
-        return 0.0, points.mean(axis=0)
-    centres = p0 + (a + b) / 3.0
-    return abs(area), (areas @ centres) / area
-
-
-def polygon_second_moments(points: np.ndarray, u1: np.ndarray, u2: np.ndarray) -> np.ndarray:
-    """(I_11, I_22, I_12) = integrals of s1^2, s2^2, s1 s2 dA of a plane polygon in the in-plane
-    coordinates s1 = p . u1, s2 = p . u2 (about the origin; exact, shoelace formulas)."""
-    x = points @ u1
-    y = points @ u2
-    xn, yn = _next(x), _next(y)
-    c = x * yn - xn * y
-    sign = 1.0 if c.sum() >= 0.0 else -1.0
-    i_yy = (c * (x * x + x * xn + xn * xn)).sum() / 12.0  # integral of s1^2
-    i_xx = (c * (y * y + y * yn + yn * yn)).sum() / 12.0  # integral of s2^2
-    i_xy = (c * (x * yn + 2.0 * x * y + 2.0 * xn * yn + xn * y)).sum() / 24.0
-    return sign * np.array((i_yy, i_xx, i_xy))
-
-
 def complete_elliptic_e(m: float) -> float:
     """E(m), the complete elliptic integral of the second kind of parameter m = k^2 in [0, 1],
     by the arithmetic-geometric mean (Abramowitz & Stegun 1964, 17.6.3-17.6.4):
@@ -254,36 +190,102 @@ def elliptic_plate_added_volume(area: float, aspect: float) -> float:
     return 4.0 / 3.0 * math.pi * aspect * b**3 / complete_elliptic_e(1.0 - 1.0 / (aspect * aspect))
 
 
-def width_integrals(points: np.ndarray) -> tuple[float, float, float, float]:
+def clip_polygon(points: list[tuple[float, float, float]], values: list[float]) -> list:
+    """The part of a convex polygon (vertices in order, float triples) where a linear
+    function, ``values`` at the vertices, is >= 0 (Sutherland-Hodgman with one plane); []
+    when nothing remains."""
+    out = []
+    n = len(points)
+    for i in range(n):
+        j = i + 1 if i + 1 < n else 0
+        fi, fj = values[i], values[j]
+        if fi >= 0.0:
+            out.append(points[i])
+        if (fi >= 0.0) != (fj >= 0.0):
+            t = fi / (fi - fj)
+            (xi, yi, zi), (xj, yj, zj) = points[i], points[j]
+            out.append((xi + t * (xj - xi), yi + t * (yj - yi), zi + t * (zj - zi)))
+    return out if len(out) >= 3 else []
+
+
+def polygon_area_centroid(
+    points: list[tuple[float, float, float]], normal: tuple[float, float, float]
+) -> tuple[float, tuple[float, float, float]]:
+    """Area and centroid of a plane polygon (float triples) with unit ``normal`` (fan
+    triangulation)."""
+    nx, ny, nz = normal
+    x0, y0, z0 = points[0]
+    area = sx = sy = sz = 0.0
+    for i in range(1, len(points) - 1):
+        ax, ay, az = points[i][0] - x0, points[i][1] - y0, points[i][2] - z0
+        bx, by, bz = points[i + 1][0] - x0, points[i + 1][1] - y0, points[i + 1][2] - z0
+        a = 0.5 * ((ay * bz - az * by) * nx + (az * bx - ax * bz) * ny + (ax * by - ay * bx) * nz)
+        area += a
+        sx += a * (x0 + (ax + bx) / 3.0)
+        sy += a * (y0 + (ay + by) / 3.0)
+        sz += a * (z0 + (az + bz) / 3.0)
+    if area == 0.0:
+        n = len(points)
+        return 0.0, (sum(p[0] for p in points) / n, sum(p[1] for p in points) / n,
+                     sum(p[2] for p in points) / n)  # fmt: skip
+    return abs(area), (sx / area, sy / area, sz / area)
+
+
+def polygon_second_moments(
+    points: list[tuple[float, float, float]],
+    origin: tuple[float, float, float],
+    u1: tuple[float, float, float],
+    u2: tuple[float, float, float],
+) -> tuple[float, float, float]:
+    """(I_11, I_22, I_12) = integrals of s1^2, s2^2, s1 s2 dA of a plane polygon (float
+    triples) about ``origin``, s1 = (p - origin) . u1, s2 = (p - origin) . u2 (exact, shoelace
+    formulas)."""
+    ox, oy, oz = origin
+    xs = [(x - ox) * u1[0] + (y - oy) * u1[1] + (z - oz) * u1[2] for x, y, z in points]
+    ys = [(x - ox) * u2[0] + (y - oy) * u2[1] + (z - oz) * u2[2] for x, y, z in points]
+    n = len(xs)
+    c_sum = i_yy = i_xx = i_xy = 0.0
+    for i in range(n):
+        j = i + 1 if i + 1 < n else 0
+        x, y, xn, yn = xs[i], ys[i], xs[j], ys[j]
+        c = x * yn - xn * y
+        c_sum += c
+        i_yy += c * (x * x + x * xn + xn * xn)
+        i_xx += c * (y * y + y * yn + yn * yn)
+        i_xy += c * (x * yn + 2.0 * x * y + 2.0 * xn * yn + xn * y)
+    sign = 1.0 if c_sum >= 0.0 else -1.0
+    return sign * i_yy / 12.0, sign * i_xx / 12.0, sign * i_xy / 24.0
+
+
+def width_integrals(points: list[tuple[float, float, float]]) -> tuple[float, float, float]:
     """For a convex polygon in a plane z = const (body x, y of ``points``): the integrals of
-    B(x)^2 dx and x B(x)^2 dx over its x-extent, B(x) its y-width at x, its largest width
-    B_max and its x-extent L_max (exact: B is linear between the vertices' x)."""
-    x, y = points[:, 0], points[:, 1]
-    xs = np.unique(x)
-    if xs.size < 2:
-        return 0.0, 0.0, 0.0, 0.0
-    xn, yn = _next(x), _next(y)
+    B(x)^2 dx and x B(x)^2 dx over its x-extent, B(x) its y-width at x, and its largest
+    width B_max (exact: B is linear between the vertices' x)."""
+    xs = sorted({p[0] for p in points})
+    if len(xs) < 2:
+        return 0.0, 0.0, 0.0
+    n = len(points)
+    edges = [(points[i][0], points[i][1], points[(i + 1) % n][0], points[(i + 1) % n][1])
+             for i in range(n)]  # fmt: skip
     widths = []
     for xv in xs:
         lo, hi = math.inf, -math.inf
-        for x0, y0, x1, y1 in zip(x, y, xn, yn):
+        for x0, y0, x1, y1 in edges:
             if min(x0, x1) <= xv <= max(x0, x1):
                 if x1 == x0:
-                    cand = (y0, y1)
+                    lo, hi = min(lo, y0, y1), max(hi, y0, y1)
                 else:
-                    t = (xv - x0) / (x1 - x0)
-                    cand = (y0 + t * (y1 - y0),)
-                for c in cand:
+                    c = y0 + (xv - x0) / (x1 - x0) * (y1 - y0)
                     lo, hi = min(lo, c), max(hi, c)
         widths.append(hi - lo)
-    w = np.array(widths)
-    dx = np.diff(xs)
-    wm = 0.5 * (w[:-1] + w[1:])
-    xm = 0.5 * (xs[:-1] + xs[1:])
-    # Simpson's rule: exact for the quadratic B^2 and the cubic x B^2 on each interval
-    i2 = float((dx / 6.0 * (w[:-1] ** 2 + 4.0 * wm**2 + w[1:] ** 2)).sum())
-    ix = float((dx / 6.0 * (xs[:-1] * w[:-1] ** 2 + 4.0 * xm * wm**2 + xs[1:] * w[1:] ** 2)).sum())
-    return i2, ix, float(w.max()), float(xs[-1] - xs[0])
+    i2 = ix = 0.0
+    for k in range(len(xs) - 1):
+        xa, xb, wa, wb = xs[k], xs[k + 1], widths[k], widths[k + 1]
+        dx, wm, xm = xb - xa, 0.5 * (wa + wb), 0.5 * (xa + xb)
+        # Simpson's rule: exact for the quadratic B^2 and the cubic x B^2 on each interval
+        i2 += dx / 6.0 * (wa * wa + 4.0 * wm * wm + wb * wb)
+        ix += dx / 6.0 * (xa * wa * wa + 4.0 * xm * wm * wm + xb * wb * wb)
+    return i2, ix, max(widths)
 
 
 class IdealisedBow:
@@ -438,64 +440,99 @@ class Pedersen1994Soil:
         self._bed_normals = np.array(bed._normals)  # outward (into the water), NED
         self._s0 = bed.toe_north * bed.cos_az + bed.toe_east * bed.sin_az
         self._upslope = np.array((bed.cos_az, bed.sin_az, 0.0))
-        #: plastic offset U_p [m] of the bottom's loading/unloading law (the model's history)
-        self.plastic = 0.0
         self._last: tuple[bytes, dict[str, Any] | None] | None = None
+        self._last_terms: tuple[bytes, Any] | None = None
+        self.plastic = 0.0
         self._bases = {face[0]: face[4] for face in self.bow.faces}
+        # the same as plain floats for the evaluation (see _pieces)
+        self._faces_t = [
+            (name, kind, [tuple(v) for v in points.tolist()], tuple(normal.tolist()))
+            for name, kind, points, normal, _ in self.bow.faces
+        ]
+        self._normals = {face[0]: face[3] for face in self._faces_t}
+        self._bases_t = {
+            k: (tuple(a.tolist()), tuple(b.tolist())) for k, (a, b) in self._bases.items()
+        }
+        self._cos_beta = tuple(-float(n[2]) for n in self._bed_normals)
+        self._upslope_t = tuple(self._upslope.tolist())
+        self._into_soil_now: list[tuple[float, float, float]] = []
+
+    @property
+    def plastic(self) -> float:
+        """Plastic offset U_p [m] of the bottom's loading/unloading law (the model's history)."""
+        return self._plastic
+
+    @plastic.setter
+    def plastic(self, value: float) -> None:
+        self._plastic = float(value)
+        self._last_terms = None  # the bottom's bearing depends on U_p
 
     # --- geometry at a pose -------------------------------------------------------------
+    # Plain-float geometry: a face has at most six vertices, where numpy's per-call cost
+    # (1-2 us) would be most of the work.
     def _pieces(self, r: np.ndarray, position: np.ndarray) -> tuple[list[dict[str, Any]], float]:
         """Buried parts of every face at a pose (one per face and bed segment), and the smallest
         vertical gap of the faces above the bed (negative in contact)."""
-        g_s = r.T @ self._upslope  # s(p) = g_s . p + c_s, body point p
-        c_s = float(position @ self._upslope) - self._s0
-        g_z, c_z = r[2], float(position[2])
+        ux, uy, uz = self._upslope_t
+        (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = r.tolist()
+        px, py, pz = position.tolist()
+        # s(p) = g_s . p + c_s (upslope distance of a body point), z(p) = g_z . p + c_z
+        gs = (r00 * ux + r10 * uy + r20 * uz, r01 * ux + r11 * uy + r21 * uz,
+              r02 * ux + r12 * uy + r22 * uz)  # fmt: skip
+        c_s = px * ux + py * uy + pz * uz - self._s0
+        gz = (r20, r21, r22)
+        c_z = pz
         s_break = self.bed.s_break
         gap = math.inf
         pieces = []
-        for name, kind, points, normal, _ in self.bow.faces:
-            s = points @ g_s + c_s
+        cos_beta_k = self._cos_beta
+        for name, kind, points, normal in self._faces_t:
+            s = [x * gs[0] + y * gs[1] + z * gs[2] + c_s for x, y, z in points]
+            s_min, s_max = min(s), max(s)
             for k, (d_k, t_k) in enumerate(self._planes):
                 lo = -math.inf if k == 0 else (0.0 if k == 1 else s_break)
                 hi = 0.0 if k == 0 else (s_break if k == 1 else math.inf)
-                if s.max() <= lo or s.min() > hi:
+                if s_max <= lo or s_min > hi:
                     continue
-                grad = g_z + t_k * g_s  # f = z_earth - depth_k(s): vertical depth below bed
+                # f = z_earth - depth_k(s): the vertical depth of a point below this plane
+                g0, g1, g2 = gz[0] + t_k * gs[0], gz[1] + t_k * gs[1], gz[2] + t_k * gs[2]
                 offset = c_z - d_k + t_k * c_s
-                f_face = points @ grad + offset
-                if f_face.max() <= 0.0:  # the whole face above this plane: nothing buried
-                    gap = min(gap, float(-f_face.max()))
+                f_face = [x * g0 + y * g1 + z * g2 + offset for x, y, z in points]
+                if max(f_face) <= 0.0:  # the whole face above this plane: nothing buried
+                    gap = min(gap, -max(f_face))
                     continue
                 poly = points
                 if lo > -math.inf:
-                    poly = clip_polygon(poly, poly @ g_s + c_s - lo)
-                if hi < math.inf and len(poly):
-                    poly = clip_polygon(poly, hi - (poly @ g_s + c_s))
-                if not len(poly):
+                    poly = clip_polygon(poly, [x * gs[0] + y * gs[1] + z * gs[2] + c_s - lo
+                                        for x, y, z in poly])  # fmt: skip
+                if hi < math.inf and poly:
+                    poly = clip_polygon(poly, [hi - (x * gs[0] + y * gs[1] + z * gs[2] + c_s)
+                                        for x, y, z in poly])  # fmt: skip
+                if not poly:
                     continue
-                f = poly @ grad + offset
-                gap = min(gap, float(-f.max()))
-                if f.max() <= 0.0:
+                f = [x * g0 + y * g1 + z * g2 + offset for x, y, z in poly]
+                f_max = max(f)
+                gap = min(gap, -f_max)
+                if f_max <= 0.0:
                     continue
                 buried = clip_polygon(poly, f)
-                if not len(buried):
+                if not buried:
                     continue
                 area, centroid = polygon_area_centroid(buried, normal)
                 if area <= 0.0:
                     continue
-                cos_beta = -float(self._bed_normals[k][2])
+                cx, cy, cz = centroid
                 pieces.append(
                     {
                         "face": name,
                         "kind": kind,
-                        "normal": normal,
                         "points": buried,
                         "area": area,
                         "centroid": centroid,
-                        "depth": float(centroid @ grad + offset),  # vertical, at the centroid
-                        "max_depth": float((buried @ grad + offset).max()),
-                        "cos_beta": cos_beta,
-                        "into_soil": -(r.T @ self._bed_normals[k]),  # e, body frame
+                        "depth": cx * g0 + cy * g1 + cz * g2 + offset,  # vertical, at the centroid
+                        "max_depth": max(x * g0 + y * g1 + z * g2 + offset for x, y, z in buried),
+                        "cos_beta": cos_beta_k[k],
+                        "into_soil": k,  # the bed plane: its normal at this pose, _contact
                     }
                 )
         return pieces, gap
@@ -504,20 +541,27 @@ class Pedersen1994Soil:
         key = r.tobytes() + position.tobytes()
         if self._last is not None and self._last[0] == key:
             return self._last[1]
+        # the bed normals in the body frame (e, into the soil) at this attitude
+        self._into_soil_now = [tuple((-(r.T @ n)).tolist()) for n in self._bed_normals]
         pieces, gap = self._pieces(r, position)
-        faces: dict[str, dict[str, Any]] = {}
+        faces: dict[str, list[dict[str, Any]]] = {}
         for piece in pieces:
             faces.setdefault(piece["face"], []).append(piece)
         merged = {}
         for name, parts in faces.items():
-            normal = parts[0]["normal"]
+            normal = self._normals[name]
             area = sum(q["area"] for q in parts)
-            centroid = sum(q["area"] * q["centroid"] for q in parts) / area
+            cx = sum(q["area"] * q["centroid"][0] for q in parts) / area
+            cy = sum(q["area"] * q["centroid"][1] for q in parts) / area
+            cz = sum(q["area"] * q["centroid"][2] for q in parts) / area
+            centroid = (cx, cy, cz)
             largest = max(parts, key=lambda q: q["area"])
             # the inertia ellipse of the buried part about its centroid (in-plane basis)
-            u1, u2 = self._bases[name]
-            moments = sum(polygon_second_moments(q["points"] - centroid, u1, u2) for q in parts)
-            i11, i22, i12 = moments
+            u1, u2 = self._bases_t[name]
+            i11 = i22 = i12 = 0.0
+            for q in parts:
+                m11, m22, m12 = polygon_second_moments(q["points"], centroid, u1, u2)
+                i11, i22, i12 = i11 + m11, i22 + m22, i12 + m12
             mean, half = 0.5 * (i11 + i22), math.hypot(0.5 * (i11 - i22), i12)
             aspect = math.sqrt((mean + half) / max(mean - half, 1e-12 * (mean + half), 1e-300))
             face = {
@@ -528,7 +572,7 @@ class Pedersen1994Soil:
                 "depth_integral": sum(q["area"] * q["depth"] for q in parts),
                 "max_depth": max(q["max_depth"] for q in parts),
                 "max_depth_normal": max(q["max_depth"] * q["cos_beta"] for q in parts),
-                "into_soil": largest["into_soil"],
+                "into_soil": self._into_soil_now[largest["into_soil"]],
                 "added_volume": elliptic_plate_added_volume(area, aspect),
                 "aspect": aspect,
             }
@@ -536,50 +580,66 @@ class Pedersen1994Soil:
                 i2 = ix = b_max = 0.0
                 x_lo, x_hi = math.inf, -math.inf
                 for q in parts:
-                    a2, ax, bq, _ = width_integrals(q["points"])
+                    a2, ax, bq = width_integrals(q["points"])
                     i2, ix, b_max = i2 + a2, ix + ax, max(b_max, bq)
-                    x_lo = min(x_lo, float(q["points"][:, 0].min()))
-                    x_hi = max(x_hi, float(q["points"][:, 0].max()))
+                    x_lo = min(x_lo, min(pt[0] for pt in q["points"]))
+                    x_hi = max(x_hi, max(pt[0] for pt in q["points"]))
                 face.update(
                     width_squared=i2,
-                    width_squared_x=ix / i2 if i2 > 0.0 else float(centroid[0]),
+                    width_squared_x=ix / i2 if i2 > 0.0 else cx,
                     b_max=b_max,
                     l_max=x_hi - x_lo,
                 )
             merged[name] = face
-        geo = {"faces": merged, "gap": gap} if merged else {"faces": {}, "gap": gap}
+        geo = {"faces": merged, "gap": gap}
         self._last = (key, geo)
         return geo
 
     # --- forces -------------------------------------------------------------------------
-    def _reaction(
+    def _face_terms(
         self, rotation: np.ndarray, position: np.ndarray, nu: np.ndarray, nu_dot: np.ndarray
-    ) -> tuple[dict[str, Any], dict[str, dict[str, Any]]]:
+    ) -> tuple[dict[str, Any], list[tuple[Any, ...]]]:
+        """The force terms of every buried face at a state, as plain floats (cached for the
+        last state: evaluate, commit and the Jacobian ask for the same one). Per face:
+        (name, face, velocity of its centroid, v_normal, the pore drive's v_n and its d v_n /
+        d vel direction, pore force, drained force, s_gamma, the drained force's point)."""
         r = np.asarray(rotation, dtype=float)
-        geo = self._contact(r, np.asarray(position, dtype=float))
+        position = np.asarray(position, dtype=float)
         nu = np.asarray(nu, dtype=float)
         nu_dot = np.asarray(nu_dot, dtype=float)
-        v, w = nu[:3], nu[3:]
-        vd, wd = nu_dot[:3], nu_dot[3:]
-        terms = {}
+        key = r.tobytes() + position.tobytes() + nu.tobytes() + nu_dot.tobytes()
+        if self._last_terms is not None and self._last_terms[0] == key:
+            return self._last_terms[1]
+        geo = self._contact(r, position)
+        u, v, w, p, q, rr = nu.tolist()
+        ud, vd, wd, pd, qd, rd = nu_dot.tolist()
+        records = []
         for name, face in geo["faces"].items():
-            n, c = face["normal"], face["centroid"]
-            vel = v + _cross(w, c)
-            acc = vd + _cross(wd, c) + _cross(w, vel)
-            v_normal = float(vel @ n)
+            (nx, ny, nz), (cx, cy, cz) = face["normal"], face["centroid"]
+            # velocity and acceleration of the centroid: v + w x c, a + w' x c + w x (v + w x c)
+            vx, vy, vz = u + q * cz - rr * cy, v + rr * cx - p * cz, w + p * cy - q * cx
+            ax = ud + qd * cz - rd * cy + q * vz - rr * vy
+            ay = vd + rd * cx - pd * cz + rr * vx - p * vz
+            az = wd + pd * cy - qd * cx + p * vy - q * vx
+            v_normal = vx * nx + vy * ny + vz * nz
             # pore water, eq. 12 with kappa of eq. 10 and 1/k_e of eq. 6
             if face["kind"] in self.plane_normal_kinds:
-                vn, an = v_normal, float(acc @ n)
+                vn, an, drive = v_normal, ax * nx + ay * ny + az * nz, (nx, ny, nz)
             else:
-                e = face["into_soil"]
-                cos_a = float(n @ e)
-                vn, an = (cos_a * float(vel @ e), cos_a * float(acc @ e)) if cos_a > 0 else (0, 0)
+                ex, ey, ez = face["into_soil"]
+                cos_a = nx * ex + ny * ey + nz * ez
+                if cos_a > 0.0:
+                    vn = cos_a * (vx * ex + vy * ey + vz * ez)
+                    an = cos_a * (ax * ex + ay * ey + az * ez)
+                    drive = (cos_a * ex, cos_a * ey, cos_a * ez)
+                else:
+                    vn = an = 0.0
+                    drive = (0.0, 0.0, 0.0)
             flow = self.engelund_fraction * max(vn, 0.0)
             drag = self.rho_g * (1.0 / self.permeability + self.nonlinear_factor * flow)
             kappa = self.pore_inertia * an + drag * vn
             pore = max(0.5 * face["added_volume"] * kappa, 0.0)
             # drained rupture
-            point = c
             if face["kind"] == "bottom":
                 s_gamma = shape_factor(face["b_max"], face["l_max"])
                 q_max = s_gamma * 0.5 * self.gamma * self.n_gamma * face["width_squared"]
@@ -588,20 +648,46 @@ class Pedersen1994Soil:
                 mobilised = min(max(compression / yield_distance, 0.0), 1.0)
                 drained = q_max * mobilised
                 # the bearing load per unit length grows as B(x)^2: its centre
-                point_drained = np.array((face["width_squared_x"], c[1], c[2]))
+                point_drained = (face["width_squared_x"], cy, cz)
             else:
                 release = min(max(1.0 + v_normal / self.v_reg, 0.0), 1.0)
                 drained = self.gamma * self.k_gamma * face["depth_integral"] * release
                 s_gamma = math.nan
-                point_drained = c
-            tangential = vel - v_normal * n
-            slip = tangential / math.sqrt(float(tangential @ tangential) + self.v_reg**2)
+                point_drained = (cx, cy, cz)
+            records.append(
+                (name, face, (vx, vy, vz), v_normal, vn, drive, pore, drained, s_gamma,
+                 point_drained)
+            )  # fmt: skip
+        self._last_terms = (key, (geo, records))
+        return geo, records
+
+    def _friction(
+        self, face: dict[str, Any], vel: tuple[float, float, float], v_normal: float, load: float
+    ) -> tuple[tuple[float, float, float], tuple[float, float, float], float]:
+        """Coulomb friction mu ``load`` against the centroid's sliding velocity t (regularised,
+        §5.5): (force, t, |t|_reg)."""
+        nx, ny, nz = face["normal"]
+        tx, ty, tz = vel[0] - v_normal * nx, vel[1] - v_normal * ny, vel[2] - v_normal * nz
+        norm = math.sqrt(tx * tx + ty * ty + tz * tz + self.v_reg * self.v_reg)
+        k = -self.mu * load / norm
+        return (k * tx, k * ty, k * tz), (tx, ty, tz), norm
+
+    def _reaction(
+        self, rotation: np.ndarray, position: np.ndarray, nu: np.ndarray, nu_dot: np.ndarray
+    ) -> tuple[dict[str, Any], dict[str, dict[str, Any]]]:
+        """Per face (body frame, numpy): the ``pore``, ``drained`` and ``friction`` forces,
+        their ``point`` and ``point_drained``, ``area``, ``s_gamma`` and the magnitudes."""
+        geo, records = self._face_terms(rotation, position, nu, nu_dot)
+        terms = {}
+        for name, face, vel, v_normal, _, _, pore, drained, s_gamma, point_drained in records:
+            n = np.array(face["normal"])
+            friction, _, _ = self._friction(face, vel, v_normal, pore + drained)
             terms[name] = {
                 "pore": -pore * n,
                 "drained": -drained * n,
-                "friction": -self.mu * (pore + drained) * slip,
-                "point": point,
-                "point_drained": point_drained,
+                "friction": np.array(friction),
+                "point": np.array(face["centroid"]),
+                "point_drained": np.array(point_drained),
                 "area": face["area"],
                 "s_gamma": s_gamma,
                 "pore_magnitude": pore,
@@ -620,19 +706,92 @@ class Pedersen1994Soil:
         (force_body [N], moment_body about the origin [N m], penetration [m] (largest vertical
         depth of the bow below the bed), contact point [m] (centroid of the buried area),
         in_contact)."""
-        geo, terms = self._reaction(rotation, position_earth, nu, nu_dot)
-        if not terms:
+        geo, records = self._face_terms(rotation, position_earth, nu, nu_dot)
+        if not records:
             return np.zeros(3), np.zeros(3), 0.0, np.zeros(3), False
-        force, moment = np.zeros(3), np.zeros(3)
-        area, point = 0.0, np.zeros(3)
-        for t in terms.values():
-            f_point = t["pore"] + t["friction"]
-            force += f_point + t["drained"]
-            moment += _cross(t["point"], f_point) + _cross(t["point_drained"], t["drained"])
-            area += t["area"]
-            point += t["area"] * t["point"]
+        fx = fy = fz = mx = my = mz = 0.0
+        area = px = py = pz = 0.0
+        for _, face, vel, v_normal, _, _, pore, drained, _, point_drained in records:
+            nx, ny, nz = face["normal"]
+            cx, cy, cz = face["centroid"]
+            (gx, gy, gz), _, _ = self._friction(face, vel, v_normal, pore + drained)
+            # pore pressure and friction at the centroid, the drained force at its own point
+            ax, ay, az = gx - pore * nx, gy - pore * ny, gz - pore * nz
+            bx, by, bz = -drained * nx, -drained * ny, -drained * nz
+            dx, dy, dz = point_drained
+            fx, fy, fz = fx + ax + bx, fy + ay + by, fz + az + bz
+            mx += (cy * az - cz * ay) + (dy * bz - dz * by)
+            my += (cz * ax - cx * az) + (dz * bx - dx * bz)
+            mz += (cx * ay - cy * ax) + (dx * by - dy * bx)
+            a = face["area"]
+            area, px, py, pz = area + a, px + a * cx, py + a * cy, pz + a * cz
         penetration = max(f["max_depth"] for f in geo["faces"].values())
-        return force, moment, float(penetration), point / area, True
+        return (
+            np.array((fx, fy, fz)),
+            np.array((mx, my, mz)),
+            float(penetration),
+            np.array((px / area, py / area, pz / area)),
+            True,
+        )
+
+    def velocity_jacobian(
+        self,
+        rotation: np.ndarray,
+        position_earth: np.ndarray,
+        nu: np.ndarray,
+        nu_dot: np.ndarray,
+    ) -> np.ndarray:
+        """C = -d(force, moment)/d(nu) of ``evaluate`` at a pose (6 x 6, rows Fx Fy Fz Mx My
+        Mz, columns u v w p q r; no state change): the soil reaction's damping, for a ship that
+        integrates it implicitly (docs/theory.md §5.5, §5.9). Per face, with the velocity of
+        its centroid vel = v + omega x c (d vel/d nu = [I | -[c]x]): the pore force's
+        d kappa/d v_n = rho g (1/k + 2 b f v_n) along the drive's direction (n, or
+        (n . e) e for a bed-normal drive; Engelund's term is b f max(v_n, 0) v_n), the side
+        pressure's release over (-v_reg, 0), and Coulomb friction mu N t/|t|_reg, t the
+        centroid's sliding velocity. The acceleration term of kappa and the switches (a face
+        whose pore force is clipped at 0) contribute nothing. Zero out of contact."""
+        _, records = self._face_terms(rotation, position_earth, nu, nu_dot)
+        if not records:
+            return np.zeros((6, 6))
+        darcy = self.rho_g / self.permeability
+        resistivity = self.rho_g * self.nonlinear_factor * self.engelund_fraction
+        rows = []  # per face: n, slip, d N/d vel, centroid, mu N/|t|
+        for _, face, vel, v_normal, vn, drive, pore, drained, _, _ in records:
+            nx, ny, nz = face["normal"]
+            # d N/d vel of the face's normal force N = pore + drained (each >= 0)
+            dx = dy = dz = 0.0
+            if pore > 0.0:
+                k = 0.5 * face["added_volume"] * (darcy + 2.0 * resistivity * max(vn, 0.0))
+                dx, dy, dz = k * drive[0], k * drive[1], k * drive[2]
+            if face["kind"] != "bottom" and 0.0 < 1.0 + v_normal / self.v_reg < 1.0:
+                k = self.gamma * self.k_gamma * face["depth_integral"] / self.v_reg
+                dx, dy, dz = dx + k * nx, dy + k * ny, dz + k * nz
+            _, (tx, ty, tz), norm = self._friction(face, vel, v_normal, 0.0)
+            rows.append(
+                (nx, ny, nz, tx / norm, ty / norm, tz / norm, dx, dy, dz, *face["centroid"],
+                 self.mu * (pore + drained) / norm)
+            )  # fmt: skip
+        a = np.array(rows)
+        n, slip, d_normal, c, k = a[:, 0:3], a[:, 3:6], a[:, 6:9], a[:, 9:12], a[:, 12]
+        # f = -N n - mu N slip at the centroid (the bottom's drained force, a function of the
+        # pose alone, has no velocity derivative); d slip/d vel = (P - slip slip^T)/|t|:
+        # d f/d vel = -(n + mu slip) d_normal^T - k (I - n n^T - slip slip^T), per face
+        lead = n + self.mu * slip
+        d_force = -lead[:, :, None] * d_normal[:, None, :] + k[:, None, None] * (
+            n[:, :, None] * n[:, None, :] + slip[:, :, None] * slip[:, None, :]
+        )
+        d_force[:, (0, 1, 2), (0, 1, 2)] -= k[:, None]
+        # d/d nu = d/d vel [I | -[c]x]; the moment is c x f
+        skew = np.zeros((len(rows), 3, 3))
+        skew[:, 0, 1], skew[:, 0, 2], skew[:, 1, 2] = -c[:, 2], c[:, 1], -c[:, 0]
+        skew[:, 1, 0], skew[:, 2, 0], skew[:, 2, 1] = c[:, 2], -c[:, 1], c[:, 0]
+        f_skew = d_force @ skew
+        jac = np.empty((6, 6))
+        jac[0:3, 0:3] = d_force.sum(axis=0)
+        jac[0:3, 3:6] = -f_skew.sum(axis=0)
+        jac[3:6, 0:3] = (skew @ d_force).sum(axis=0)
+        jac[3:6, 3:6] = -(skew @ f_skew).sum(axis=0)
+        return -jac
 
     def clearance(self, rotation: np.ndarray, position_earth: np.ndarray, cap: float) -> float:
         """Smallest vertical gap [m] between the idealised bow and the bed, in [0, cap]."""

@@ -167,9 +167,10 @@ def test_added_volume_and_second_moments_against_closed_form():
     slender = elliptic_plate_added_volume(math.pi * a * b, a / b)
     assert slender == pytest.approx(4.0 / 3.0 * math.pi * a * b * b, rel=2e-3)
     w, h = 2.0, 0.5
-    rect = np.array([(-w / 2, -h / 2, 0.0), (w / 2, -h / 2, 0.0), (w / 2, h / 2, 0.0),
-                     (-w / 2, h / 2, 0.0)])  # fmt: skip
-    i11, i22, i12 = polygon_second_moments(rect, np.array((1.0, 0, 0)), np.array((0, 1.0, 0)))
+    # the rectangle offset by (3, -1): the moments about its centre are the same
+    rect = [(3 - w / 2, -1 - h / 2, 0.0), (3 + w / 2, -1 - h / 2, 0.0),
+            (3 + w / 2, -1 + h / 2, 0.0), (3 - w / 2, -1 + h / 2, 0.0)]  # fmt: skip
+    i11, i22, i12 = polygon_second_moments(rect, (3.0, -1.0, 0.0), (1.0, 0, 0), (0, 1.0, 0))
     assert i11 == pytest.approx(h * w**3 / 12.0)
     assert i22 == pytest.approx(w * h**3 / 12.0)
     assert i12 == pytest.approx(0.0, abs=1e-12)

@@ -14,11 +14,13 @@ comparison of docs/validation.md section 1.9: along the pedersen1994 run, at a f
 both models' pore-pressure, drained-rupture and friction forces at the same pose, and the
 effective friction coefficient (reaction tangential to the slope / normal to it).
 ``--readings`` prints only the readings table of that section (no timings): the four cases
-of Pedersen's Table 1 (each one edit of speed and slope of the pedersen1994 file), direct
-mode at macro step 0.01 s, under each reading of the paper tried there (one or two scenario
-keys each), against his computed stopping distances. ``--work`` prints only the work table: along each of the four
-runs of the file (direct mode, macro step 0.005 s), the work done on the ship by each soil
-force term (pore pressure, drained rupture, friction; plane sides and bottom), and the
+of Pedersen's Table 1 (each one edit of speed and slope of the pedersen1994 file), run at the
+file's step in direct mode with the co-simulation's coupling (``direct_coupling =
+"macro_step"``, FMI's results bit for bit), under each reading of the paper and each
+neighbour of the calibrated forefoot tried there (one or two scenario keys each), against
+his computed stopping distances. ``--work`` prints only the work table: along each of the
+four runs of the file (the same mode), the work done on the ship by each soil force term
+(pore pressure, drained rupture, friction; plane sides, forefoot and bottom), and the
 sides' largest buried depth, 1/2 C_m V_R and pore force; ``--drive`` sets the file's
 ``pedersen_pore_pressure_drive`` for it.
 """
@@ -105,7 +107,16 @@ def compare(times: tuple[float, ...] = (0.5, 1.0, 2.0, 3.0, 4.0)) -> None:
 TABLE_1 = {(2.5, 12): 10.9, (2.5, 14): 11.6, (5.1, 9): 16.6, (5.1, 11): 18.1}
 #: the readings of docs/validation.md section 1.9: label -> the keys changed from the file
 READINGS = {
-    "record (the file as it is)": {},
+    "record (the file as it is: forefoot raked 55 deg, 0.6 m wide)": {},
+    "the generated hull's forefoot (vertical sharp stem; the previous record)": {
+        "seabed.pedersen_stem_rake": 0.0,
+        "seabed.pedersen_stem_half_breadth": 0.0,
+    },
+    "sharp stem raked 55 deg (no flat forefoot)": {"seabed.pedersen_stem_half_breadth": 0.0},
+    "forefoot raked 50 deg": {"seabed.pedersen_stem_rake": math.radians(50.0)},
+    "forefoot raked 57.5 deg": {"seabed.pedersen_stem_rake": math.radians(57.5)},
+    "forefoot 0.4 m wide": {"seabed.pedersen_stem_half_breadth": 0.2},
+    "forefoot 0.8 m wide": {"seabed.pedersen_stem_half_breadth": 0.4},
     "ship damping 0.2 (the test-1 file's ship)": {
         "ship.damping_ratio_heave": 0.2,
         "ship.damping_ratio_pitch": 0.2,
@@ -113,7 +124,6 @@ READINGS = {
     "w_a = v_n/2 (circle_mean)": {"seabed.pedersen_engelund_velocity": "circle_mean"},
     "w_a = 4 v_n/pi (plate_mean)": {"seabed.pedersen_engelund_velocity": "plate_mean"},
     "Darcy alone, eq. 5 (none)": {"seabed.pedersen_engelund_velocity": "none"},
-    "stem raked 30 deg": {"seabed.pedersen_stem_rake": math.radians(30.0)},
     "sides plane_normal, bottom bed_normal (sides_plane_bottom_bed)": {
         "seabed.pedersen_pore_pressure_drive": "sides_plane_bottom_bed"
     },
@@ -123,7 +133,7 @@ READINGS = {
 def readings() -> None:
     base = load_scenario(EXAMPLES / "soft_grounding_test1_pedersen1994.toml")
     cases = " | ".join(f"{v} m/s 1:{x}" for v, x in TABLE_1)
-    print(f"| reading | {cases} |")
+    print(f"| reading (stopping distance m (deviation; energy balance error)) | {cases} |")
     print("|---|" + "---|" * len(TABLE_1))
     print("| Pedersen's model (paper) | " + " | ".join(f"{d}" for d in TABLE_1.values()) + " |")
     for label, keys in READINGS.items():
@@ -132,14 +142,14 @@ def readings() -> None:
             values = {
                 "ship.initial_surge_velocity": speed,
                 "seabed.seabed_slope_upper": 1.0 / x,
-                "master.macro_step": 0.01,
-                "ship.max_internal_step": 0.01,
-                "master.end_time": 10.0,
+                # the co-simulation's coupling without FMI: the record's figures bit for bit
+                "master.direct_coupling": "macro_step",
                 **keys,
             }
             result = run_scenario(base.with_values(values), direct=True, plots=False)
             d = result.summary["stopping_distance"]
-            cells.append(f"{d:.2f} ({100.0 * (d / published - 1.0):+.0f} %)")
+            energy = 100.0 * result.summary["energy_balance_error"]
+            cells.append(f"{d:.2f} ({100.0 * (d / published - 1.0):+.1f} %; {energy:.2f} %)")
         print(f"| {label} | " + " | ".join(cells) + " |", flush=True)
 
 
@@ -150,7 +160,8 @@ def work(drive: str | None = None) -> None:
     names = ("north", "east", "down", "roll", "pitch", "yaw")
     rates = ("surge_velocity", "sway_velocity", "heave_velocity", "roll_rate", "pitch_rate",
              "yaw_rate")  # fmt: skip
-    keys = [(kind, term) for kind in ("side", "bottom") for term in ("pore", "friction", "drained")]
+    kinds = ("side", "forefoot", "bottom")
+    keys = [(kind, term) for kind in kinds for term in ("pore", "friction", "drained")]
     print("| case | stop m | soil work kJ | " + " | ".join(f"{k} {t} %" for k, t in keys)
           + " | side depth m | side 1/2 C_m V_R m3 | side pore kN |")  # fmt: skip
     print("|---|" + "---|" * (len(keys) + 5))
@@ -159,8 +170,7 @@ def work(drive: str | None = None) -> None:
             {
                 "ship.initial_surge_velocity": speed,
                 "seabed.seabed_slope_upper": 1.0 / x,
-                "master.output_interval": 0.005,
-                "master.end_time": 8.0,
+                "master.direct_coupling": "macro_step",
             }
         )
         result = run_scenario(scenario, direct=True, plots=False)
@@ -176,7 +186,7 @@ def work(drive: str | None = None) -> None:
             geo, terms = soil._reaction(rotation_body_to_earth(*eta[3:]), eta[:3], nu, nu_dot)
             v, w = nu[:3], nu[3:]
             for face, t in terms.items():
-                kind = "bottom" if face == "bottom" else "side"
+                kind = {"bottom": "bottom", "stem": "forefoot"}.get(face, "side")
                 at_point = v + np.cross(w, t["point"])
                 at_drained = v + np.cross(w, t["point_drained"])
                 done[kind, "pore"] -= float(t["pore"] @ at_point) * dt

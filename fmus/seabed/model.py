@@ -192,8 +192,8 @@ class SeabedModel:
         self._power = 0.0
         self._nu_prev: list[float] | None = None
         self._nu_dot = np.zeros(6)
-        #: C = -d(soil force, moment)/d(nu) at the last committed pose (6 x 6; zero for a rock,
-        #: out of contact and for the closed-form soil model): the ship's implicit damper
+        #: C = -d(soil force, moment)/d(nu) at the last committed pose (6 x 6; zero for a rock
+        #: and out of contact): the ship's implicit damper
         self.damping = _NO_DAMPING
         self._jacobian = getattr(self.soil, "velocity_jacobian", None)
 

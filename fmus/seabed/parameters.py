@@ -193,9 +193,8 @@ OUTPUTS: tuple[Variable, ...] = (
 )
 #: the soil reaction's damping matrix C = -d(soil force, moment)/d(nu) at the committed pose
 #: (docs/theory.md §5.8): the ship integrates the stiff pore-pressure damper with itself
-#: instead of holding the force over the step. Zero for a rock, out of contact and with
-#: soil_model = "pedersen1994". After the other outputs: every earlier variable keeps its
-#: value reference.
+#: instead of holding the force over the step (either soil model's; zero for a rock and out of
+#: contact). After the other outputs: every earlier variable keeps its value reference.
 DAMPING_OUTPUTS: tuple[Variable, ...] = tuple(
     real_output(
         name,

@@ -15,7 +15,9 @@ geometry and its own interface contract.
   ``none`` (0, Darcy alone) and ``face_normal`` (1), ``plate_mean`` (4/pi) beyond;
 - a straight-on pose gives no sway force, roll or yaw moment; no mesh is built;
 - the bottom's loading/unloading history survives a JSON round trip exactly;
-- a bad soil_model or geometry value fails naming the parameter and its allowed range.
+- a bad soil_model or geometry value fails naming the parameter and its allowed range;
+- the soil's damping (``velocity_jacobian``) equals central differences of the reaction in
+  the six velocities, for the sharp stem and the raked flat forefoot, at poses in contact.
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ import math
 
 import numpy as np
 import pytest
+from groundsim.fmus.common.frames import rotation_body_to_earth
 from groundsim.fmus.common.variables import ParameterError
 from groundsim.fmus.seabed.model import SeabedModel
 from groundsim.fmus.seabed.pedersen1994 import (
@@ -243,3 +246,41 @@ def test_complete_elliptic_integral_against_scipy_and_closed_form() -> None:
         assert complete_elliptic_e(float(m)) == pytest.approx(float(ellipe(m)), rel=1e-14), m
     with pytest.raises(ValueError, match="outside"):
         complete_elliptic_e(1.5)
+
+
+@pytest.mark.parametrize(
+    "forefoot",
+    [{}, {"pedersen_stem_rake": math.radians(55.0), "pedersen_stem_half_breadth": 0.3}],
+    ids=["sharp_vertical_stem", "raked_flat_forefoot"],
+)
+def test_velocity_jacobian_against_central_differences(forefoot) -> None:
+    soil = model(**forefoot).soil
+    rng = np.random.default_rng(7)
+    checked = 0
+    for _ in range(40):
+        pitch, roll = rng.uniform(-0.01, 0.02), rng.uniform(-0.01, 0.01)
+        # the forefoot A 0.05-0.4 m below the bed (a raked stem puts it aft of the FP)
+        setback = (X_A - soil.bow.points["A"][0]) * SLOPE
+        eta = pose_with_forefoot_buried(rng.uniform(0.05, 0.4) + setback)
+        r = rotation_body_to_earth(roll, pitch, 0.0)
+        # moving up the slope and into it: pore pressure, friction and release all active
+        nu = np.array(
+            (rng.uniform(0.5, 5.0), *rng.normal(0.0, 1.0, 5) * (0.1, 0.2, 0.02, 0.02, 0.01))
+        )
+        nu_dot = np.zeros(6)
+        if not soil.evaluate(r, eta[:3], nu, nu_dot)[4]:
+            continue
+        c = soil.velocity_jacobian(r, eta[:3], nu, nu_dot)
+        fd = np.empty((6, 6))
+        for j in range(6):
+            h = 1e-6 * max(1.0, abs(nu[j]))
+            up, down = nu.copy(), nu.copy()
+            up[j] += h
+            down[j] -= h
+            f_up = np.concatenate(soil.evaluate(r, eta[:3], up, nu_dot)[:2])
+            f_down = np.concatenate(soil.evaluate(r, eta[:3], down, nu_dot)[:2])
+            fd[:, j] = -(f_up - f_down) / (2.0 * h)
+        # a switch (clip, release) inside +-h is the only way the two may differ
+        assert np.abs(c - fd).max() <= 1e-3 * np.abs(fd).max()
+        checked += 1
+    assert checked >= 30

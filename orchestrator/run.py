@@ -15,7 +15,6 @@ from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
-from groundsim.orchestrator.coupling import direct
 from groundsim.orchestrator.coupling.master import Master
 from groundsim.orchestrator.coupling.time_grid import steps_per_output
 from groundsim.orchestrator.fmu_build import ensure_fmus
@@ -224,6 +223,10 @@ def hydrodynamics_record(scenario: Scenario) -> dict[str, Any] | None:
 
 
 def _run_direct(scenario: Scenario, progress: Callable | None) -> RunResult:
+    # imported here: the FMI runs never need the physics in this process (the FMUs carry
+    # their own copies), and importing it costs a whole command about 0.1 s
+    from groundsim.orchestrator.coupling import direct
+
     wall = time.perf_counter()
     try:
         return direct.run_direct(scenario, progress=progress)

@@ -128,6 +128,8 @@ class FmuFile:
     path: Path
     unzip_dir: str
     model_description: Any
+    #: whether ``release_fmus`` deletes ``unzip_dir`` (False: a shared extraction-cache entry)
+    owned: bool = True
 
     @property
     def identifier(self) -> str:
@@ -243,12 +245,120 @@ def extraction_folder() -> str:
     return chosen
 
 
+#: name of the environment setting that switches the extraction cache off ("0", "off", "no")
+EXTRACTION_CACHE_SETTING = "GROUNDSIM_EXTRACTION_CACHE"
+#: entries of the extraction cache unused for this long are deleted (when a new one is made)
+EXTRACTION_CACHE_MAX_AGE_S = 14 * 86400.0
+_MD_PICKLE = "groundsim-model-description.pickle"
+
+
+def extraction_cache() -> Path | None:
+    """The folder of extracted FMU files kept between processes (``<cache>/extracted``), or
+    None when it is switched off (``GROUNDSIM_EXTRACTION_CACHE=0``) or unusable: not a private
+    folder of this user (mode 0o700) or on a path pythonfmu cannot read back
+    (``uri_safe_folder``); files are then extracted per process as before."""
+    if os.environ.get(EXTRACTION_CACHE_SETTING, "").strip().lower() in ("0", "off", "no", "false"):
+        return None
+    from groundsim.orchestrator.fmu_build import default_cache_dir
+
+    root = Path(os.path.abspath(default_cache_dir())) / "extracted"
+    if not uri_safe_folder(root) or not _private_folder(root):
+        return None
+    return root
+
+
+def _prune_extraction_cache(root: Path, keep: Path) -> None:
+    """Delete entries (and abandoned partial extractions) unused for
+    ``EXTRACTION_CACHE_MAX_AGE_S``; each use of an entry renews its folder's mtime."""
+    limit = _time.time() - EXTRACTION_CACHE_MAX_AGE_S
+    try:
+        entries = list(root.iterdir())
+    except OSError:  # pragma: no cover - the folder went away
+        return
+    for entry in entries:
+        try:
+            if entry != keep and entry.is_dir() and entry.lstat().st_mtime < limit:
+                shutil.rmtree(entry, ignore_errors=True)
+        except OSError:  # pragma: no cover - removed by another process meanwhile
+            pass
+
+
+def _cached_extraction(p: Path, validate: bool) -> tuple[str, Any] | None:
+    """The extraction-cache entry of FMU file ``p`` and its model description: extracted once
+    per content (the folder is named by the file's SHA-256), reused by every later process.
+
+    A host re-extracting an FMU at every load spends about 30 ms per FMU file here, and its
+    Python sources then lie at a new path every run. An entry is written into a temporary
+    folder and renamed into place, so a folder with an entry's name is complete (a concurrent
+    process that loses the rename uses the winner's). The parsed model description is kept
+    beside the files (a pickle, per fmpy version, marking whether it was schema-validated).
+    Returns None where the cache is off or unusable (``extraction_cache``).
+    """
+    root = extraction_cache()
+    if root is None:
+        return None
+    import hashlib
+    import pickle
+
+    from fmpy import __version__ as fmpy_version
+
+    digest = hashlib.sha256(p.read_bytes()).hexdigest()[:32]
+    entry = root / digest
+    pickled = entry / _MD_PICKLE
+    md = None
+    try:
+        with open(pickled, "rb") as stream:
+            version, validated, cached = pickle.load(stream)
+        if version == fmpy_version and (validated or not validate):
+            md = cached
+    except Exception:  # noqa: BLE001 - none yet, or unreadable: parse the XML again
+        md = None
+    fresh_md = md is None
+    if fresh_md:
+        try:
+            md = read_model_description(str(p), validate=validate)
+        except Exception as error:
+            raise FmuLoadError(f"{p} is not a readable FMU: {error}") from None
+        if md.coSimulation is None:
+            raise FmuLoadError(f"{p} has no co-simulation interface")
+    if not entry.is_dir():
+        try:
+            tmp = Path(tempfile.mkdtemp(prefix=".partial-", dir=root))
+            extract_archive(p, tmp)
+        except ArchiveError as error:
+            raise FmuLoadError(str(error)) from None
+        try:
+            tmp.rename(entry)
+        except OSError:  # another process finished first: use its entry
+            shutil.rmtree(tmp, ignore_errors=True)
+        _prune_extraction_cache(root, entry)
+    else:
+        try:
+            os.utime(entry)  # in use: not pruned
+        except OSError:  # pragma: no cover
+            pass
+    if fresh_md:
+        try:
+            fd, name = tempfile.mkstemp(prefix=".md-", dir=entry)
+            with os.fdopen(fd, "wb") as stream:
+                pickle.dump((fmpy_version, validate, md), stream)
+            os.replace(name, pickled)
+        except Exception:  # noqa: BLE001 - a cache that cannot be written: parse next time
+            pass
+    return str(entry), md
+
+
 def load_fmu_file(path: Path | str, validate: bool = True) -> FmuFile:
     """Extract and read ``path`` once per process (keyed by path, size and mtime).
 
     ``validate``: check the modelDescription against the FMI schema (fmpy), as every FMU
     from outside needs; ``False`` only for FMUs this process's builder wrote and the tests
-    validate (the schema check is two thirds of reading a modelDescription)."""
+    validate (the schema check is two thirds of reading a modelDescription).
+
+    The files are extracted into the extraction cache, once per file content, when it is
+    usable (``extraction_cache``); otherwise into a folder of this process under
+    ``extraction_folder()``, deleted by ``release_fmus``.
+    """
     p = Path(path).resolve()
     if not p.is_file():
         raise FmuLoadError(f"FMU file {p} does not exist")
@@ -256,28 +366,35 @@ def load_fmu_file(path: Path | str, validate: bool = True) -> FmuFile:
     key = (str(p), st.st_size, st.st_mtime_ns)
     f = _FILES.get(key)
     if f is None:
-        try:
-            md = read_model_description(str(p), validate=validate)
-        except Exception as error:
-            raise FmuLoadError(f"{p} is not a readable FMU: {error}") from None
+        cached = _cached_extraction(p, validate)
+        owned = cached is None
+        if cached is not None:
+            unzip_dir, md = cached
+        else:
+            try:
+                md = read_model_description(str(p), validate=validate)
+            except Exception as error:
+                raise FmuLoadError(f"{p} is not a readable FMU: {error}") from None
         if md.coSimulation is None:
             raise FmuLoadError(f"{p} has no co-simulation interface")
-        try:
-            folder = tempfile.mkdtemp(prefix="groundsim_fmu_", dir=extraction_folder())
-            unzip_dir = str(extract_archive(p, folder))
-        except ArchiveError as error:
-            raise FmuLoadError(str(error)) from None
+        if owned:
+            try:
+                folder = tempfile.mkdtemp(prefix="groundsim_fmu_", dir=extraction_folder())
+                unzip_dir = str(extract_archive(p, folder))
+            except ArchiveError as error:
+                raise FmuLoadError(str(error)) from None
         identifier = md.coSimulation.modelIdentifier
         platform_dir = Path(unzip_dir) / "binaries" / _PLATFORM
         if not (platform_dir / f"{identifier}{_SUFFIX}").is_file():
             found = sorted(x.name for x in (Path(unzip_dir) / "binaries").glob("*"))
-            shutil.rmtree(unzip_dir, ignore_errors=True)
+            if owned:
+                shutil.rmtree(unzip_dir, ignore_errors=True)
             raise FmuLoadError(
                 f"{p} has no binary for this platform (binaries/{_PLATFORM}/{identifier}"
                 f"{_SUFFIX}); it has: {', '.join(found) or 'no binaries'}; rebuild it "
                 "(groundsim build-fmus) or clear the FMU cache"
             )
-        f = FmuFile(p, unzip_dir, md)
+        f = FmuFile(p, unzip_dir, md, owned)
         _FILES[key] = f
     return f
 
@@ -302,7 +419,8 @@ def release_fmus() -> None:
     ``exit_process``); a later run extracts the files again."""
     close_all_masters()
     for f in list(_FILES.values()):
-        shutil.rmtree(f.unzip_dir, ignore_errors=True)
+        if f.owned:  # an extraction-cache entry stays for the next process
+            shutil.rmtree(f.unzip_dir, ignore_errors=True)
     _FILES.clear()
 
 

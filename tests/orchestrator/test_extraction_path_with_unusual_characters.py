@@ -53,7 +53,12 @@ def test_a_run_completes_with_tmpdir_of_unusual_characters(
         capture_output=True,
         text=True,
         timeout=600,
-        env={**os.environ, "GROUNDSIM_CACHE": str(private_cache), "TMPDIR": str(tmpdir)},
+        env={
+            **os.environ,
+            "GROUNDSIM_CACHE": str(private_cache),
+            "TMPDIR": str(tmpdir),
+            "GROUNDSIM_EXTRACTION_CACHE": "0",  # extract per process, under TMPDIR
+        },
     )
     assert proc.returncode == 0, (proc.returncode, proc.stderr[-3000:])
     record = json.loads((out / "run.json").read_text())

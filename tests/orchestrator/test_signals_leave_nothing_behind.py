@@ -29,7 +29,8 @@ def built(private_cache) -> Path:
 def _start(tmp_path: Path, *extra: str) -> subprocess.Popen:
     tmpdir = tmp_path / "tmp"
     tmpdir.mkdir()
-    env = {**os.environ, "TMPDIR": str(tmpdir)}
+    # per-process extraction into TMPDIR (the extraction cache off), whose folders must go
+    env = {**os.environ, "TMPDIR": str(tmpdir), "GROUNDSIM_EXTRACTION_CACHE": "0"}
     cmd = [sys.executable, "-m", "groundsim.orchestrator.cli", "run", str(SCENARIO)]
     cmd += ["--out", str(tmp_path / "out"), "--no-plots", *extra]
     return subprocess.Popen(

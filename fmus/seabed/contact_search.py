@@ -56,6 +56,33 @@ class _PanelTable:
         self.corners = [tuple(row) for row in rows]
 
 
+def _line_projection(
+    ox: float, oy: float, oz: float, dx: float, dy: float, dz: float
+) -> tuple[np.ndarray, float]:
+    """(P, pad) for the line o + t d: a (4, 2) matrix whose product with a row
+    (x, y, z, 1) gives that point's two coordinates across the line (an orthonormal pair
+    e1, e2 perpendicular to d, measured from o), so the squared distance of a point from the
+    line is the sum of their squares; and a bound of the round-off of that sum that does not
+    depend on the point's distance (``_Panels.nearest`` adds it to the test)."""
+    inv = 1.0 / math.sqrt(dx * dx + dy * dy + dz * dz)
+    nx, ny, nz = dx * inv, dy * inv, dz * inv
+    # e1 = n x a / |n x a| with a the axis least aligned with n; e2 = n x e1
+    ax, ay, az = abs(nx), abs(ny), abs(nz)
+    if ax <= ay and ax <= az:
+        ux, uy, uz = 0.0, nz, -ny  # n x (1, 0, 0)
+    elif ay <= az:
+        ux, uy, uz = -nz, 0.0, nx  # n x (0, 1, 0)
+    else:
+        ux, uy, uz = ny, -nx, 0.0  # n x (0, 0, 1)
+    k = 1.0 / math.sqrt(ux * ux + uy * uy + uz * uz)
+    ux, uy, uz = ux * k, uy * k, uz * k
+    vx, vy, vz = ny * uz - nz * uy, nz * ux - nx * uz, nx * uy - ny * ux
+    projection = np.array(
+        (ux, vx, uy, vy, uz, vz, -(ox * ux + oy * uy + oz * uz), -(ox * vx + oy * vy + oz * vz))
+    ).reshape(4, 2)
+    return projection, 1e-12 * (ox * ox + oy * oy + oz * oz)
+
+
 class _Panels:
     """A panel set for the ray test: each panel's bounding sphere (one array pass finds the
     few panels a ray can hit) and its corner and edge vectors for the exact test. Built on
@@ -70,8 +97,14 @@ class _Panels:
     def _build(self) -> None:
         table, index = self._table, self.index
         self._ids = [int(k) for k in index]
-        self.centre = np.ascontiguousarray(table.centre[index])
-        self.radius2 = table.radius2[index]
+        centre = table.centre[index]
+        #: sphere centres as rows (x, y, z, 1), for ``_line_projection``'s matrix
+        self.centre = np.hstack((centre, np.ones((len(index), 1))))
+        # the sphere test's allowance for round-off: a projected coordinate (about 5 terms of
+        # at most |c| + |o|) is off by well under 1e-15 (|c| + |o|), its square by twice that
+        # times the distance; 1e-12 (|c|^2 + |o|^2) bounds it for distances up to 100 m, and
+        # beyond the radius (a few panel edges) no panel is kept anyway. |o|^2 comes per ray.
+        self.radius2 = table.radius2[index] + 1e-12 * np.einsum("ij,ij->i", centre, centre)
         corners = table.corners
         self.corners = [corners[k] for k in self._ids]
 
@@ -83,15 +116,15 @@ class _Panels:
         Only the panels whose bounding sphere the ray's line meets get the exact test
         (Moller & Trumbore 1997), in scalar arithmetic that is the same for a panel in any
         subset, so the grid and the brute-force search agree bit for bit; ties go to the
-        lowest panel index (the index is sorted)."""
+        lowest panel index (the index is sorted). The sphere test only selects: it keeps
+        every panel the exact test can hit (its bounds are padded), so which others it keeps
+        changes no result."""
         if self.centre is None:
             self._build()
-        w = self.centre - (ox, oy, oz)
-        along = w @ (dx, dy, dz)
-        dd = dx * dx + dy * dy + dz * dz
-        # squared distance from each sphere centre to the line, padded for cancellation
-        ww = np.einsum("ij,ij->i", w, w)
-        near = np.flatnonzero(ww - along * along / dd <= self.radius2 + 1e-12 * ww)
+        projection, pad = _line_projection(ox, oy, oz, dx, dy, dz)
+        across = self.centre @ projection  # (n, 2): the centres' coordinates across the line
+        across *= across
+        near = (across @ _PAIR <= self.radius2 + pad).nonzero()[0]
         best_t, best_k = _MISS
         corners, index = self.corners, self._ids
         for j in near.tolist():
@@ -119,6 +152,10 @@ class _Panels:
             if t >= 0.0 and t < best_t:  # strict: the first (lowest index) of equal t's stays
                 best_t, best_k = t, index[j]
         return best_t, best_k
+
+
+#: sums the two squared coordinates of ``_Panels.nearest``'s projection
+_PAIR = np.ones(2)
 
 
 _ALL_PANELS: weakref.WeakKeyDictionary[HullMesh, _Panels] = weakref.WeakKeyDictionary()

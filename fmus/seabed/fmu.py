@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from ..common.fmi.fmu_base import GroundsimSlave
+from ..common.fmi.fmu_base import GroundsimSlave, tuple_getter
 from .model import DAMPING_NAMES, SeabedModel, SeabedOutputs
 from .model_card import CARD
 from .parameters import INPUT_NAMES, VARIABLES
@@ -36,6 +36,7 @@ class Seabed(GroundsimSlave):
     def __init__(self, **kwargs: Any) -> None:
         super().__init__(**kwargs)
         self._inputs = self.refs(*INPUT_NAMES)
+        self._inputs_of = tuple_getter(self._inputs)
         (
             self._penetration,
             self._clearance,
@@ -53,8 +54,7 @@ class Seabed(GroundsimSlave):
         return SeabedModel(parameters)
 
     def _pose(self) -> tuple[np.ndarray, np.ndarray]:
-        values = self.values
-        x = [values[i] for i in self._inputs]
+        x = self._inputs_of(self.values)
         return np.array(x[:6], dtype=float), np.array(x[6:], dtype=float)
 
     def _write(self, out: SeabedOutputs) -> None:

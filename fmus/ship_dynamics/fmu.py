@@ -7,7 +7,7 @@ from typing import Any
 import numpy as np
 from pythonfmu.enums import Fmi2Status
 
-from ..common.fmi.fmu_base import GroundsimSlave
+from ..common.fmi.fmu_base import GroundsimSlave, tuple_getter
 from .model import ShipModel, ship_model
 from .model_card import CARD
 from .parameters import CONTACT_SLOT_INPUTS, DAMPING_INPUTS, INPUTS, OUTPUT_NAMES, VARIABLES
@@ -35,6 +35,9 @@ class ShipDynamics(GroundsimSlave):
         #: value references of contact slots 2..: (fx, fy, fz, px, py, pz) per slot
         self._slots = tuple(tuple(slots[j : j + 6]) for j in range(0, len(slots), 6))
         self._damping = self.refs(*(v.name for v in DAMPING_INPUTS))
+        self._damping_of = tuple_getter(self._damping)
+        #: the force components of contact slots 2..: all zero while no further contact
+        self._slot_forces_of = tuple_getter(tuple(r for slot in self._slots for r in slot[:3]))
 
     def create_model(self, parameters: dict[str, Any]) -> ShipModel:
         model = ship_model(parameters)
@@ -56,14 +59,14 @@ class ShipDynamics(GroundsimSlave):
             (v[i[6]], v[i[7]], v[i[8]]),
             (v[i[9]], v[i[10]], v[i[11]]),
         )
-        further = [
-            ((v[a], v[b], v[c]), (v[d], v[e], v[f]))
-            for a, b, c, d, e, f in self._slots
-            if v[a] or v[b] or v[c]  # an unused slot holds its start value 0
-        ]
-        if further:
+        if any(self._slot_forces_of(v)):  # an unused slot holds its start value 0
+            further = [
+                ((v[a], v[b], v[c]), (v[d], v[e], v[f]))
+                for a, b, c, d, e, f in self._slots
+                if v[a] or v[b] or v[c]
+            ]
             loads = (*loads, further)
-        damping = [v[ref] for ref in self._damping]
+        damping = self._damping_of(v)
         if any(damping):  # a stiff external damper (a soft bed): integrated with the ship
             matrix = np.array(damping, dtype=float).reshape(6, 6)
             self.model.advance(step_size, v[i[12]], v[i[13]], loads, damping=matrix)

@@ -42,8 +42,10 @@ from __future__ import annotations
 import datetime
 import json
 import math
+import operator
 import re
 import uuid
+from collections.abc import Callable
 from typing import Any, ClassVar
 from xml.etree.ElementTree import Element, SubElement
 from xml.sax.saxutils import unescape
@@ -71,6 +73,20 @@ _GUID_ATTRIBUTE = re.compile(r"<fmiModelDescription\b[^>]*?\sguid\s*=\s*[\"']([^
 GUID_NAMESPACE = uuid.uuid5(uuid.NAMESPACE_URL, "urn:groundsim:fmi2:model-interface")
 
 _PY_VARIABLE = {"Real": Real, "Integer": Integer, "Boolean": Boolean, "String": String}
+
+
+def tuple_getter(refs: tuple[int, ...]) -> Callable[[list[Any]], tuple[Any, ...]]:
+    """``values -> tuple(values[i] for i in refs)`` as one C call (``operator.itemgetter``,
+    which returns a bare item for one index: that case is wrapped). The adapters and the step
+    read their inputs and outputs through these (a list comprehension per call cost 2-4 us
+    on the 92 inputs of ShipDynamics)."""
+    if len(refs) == 1:
+        (only,) = refs
+        return lambda values: (values[only],)
+    if not refs:
+        return lambda values: ()
+    return operator.itemgetter(*refs)
+
 
 # States of the FMI 2.0 co-simulation state machine (FMI 2.0.4 section 4.2.4) the base tracks;
 # stepComplete stands for slaveInitialized (pythonfmu's fmi2DoStep is synchronous). The error
@@ -257,6 +273,12 @@ class GroundsimSlave(Fmi2Slave):
         self._real_output_refs = tuple(
             i for i, v in enumerate(variables) if v.causality == "output" and v.type == "Real"
         )
+        self._real_inputs_of = tuple_getter(self._real_input_refs)
+        self._real_outputs_of = tuple_getter(self._real_output_refs)
+        #: value references by type (the getters' type check: one set operation per call)
+        self._refs_of_type = {
+            t: frozenset(i for i, v in enumerate(variables) if v.type == t) for t in _PY_VARIABLE
+        }
         self.model: Any = None
         self.parameters: dict[str, Any] = {}
         self._parameter_key: tuple[Any, ...] | None = None
@@ -504,7 +526,7 @@ class GroundsimSlave(Fmi2Slave):
             )
             return False
         refs = self._real_input_refs
-        if not math.isfinite(sum([values[i] for i in refs])):
+        if not math.isfinite(sum(self._real_inputs_of(values))):
             bad = [self.VARIABLES[i].name for i in refs if not math.isfinite(values[i])]
             self.log(
                 f"{self.MODEL_NAME}: non-finite input(s) rejected at t = {current_time:g} s: "
@@ -522,7 +544,7 @@ class GroundsimSlave(Fmi2Slave):
             values[:] = saved_values
             return self._fail(f"step at t = {current_time:g} s failed: {error}")
         out = self._real_output_refs
-        if not math.isfinite(sum([values[i] for i in out])):
+        if not math.isfinite(sum(self._real_outputs_of(values))):
             bad = [self.VARIABLES[i].name for i in out if not math.isfinite(values[i])]
             values[:] = saved_values
             return self._fail(
@@ -542,6 +564,8 @@ class GroundsimSlave(Fmi2Slave):
 
     # --- fast variable access (one list indexed by value reference) -------------------------
     def _check_type(self, vrs: list[int], expected: str) -> None:
+        if self._refs_of_type[expected].issuperset(vrs):
+            return
         types = self._types
         for vr in vrs:
             if types[vr] != expected:

@@ -13,7 +13,7 @@ import math
 from typing import Any
 
 from ..ports import STRUCTURE_INPUTS, STRUCTURE_OUTPUTS
-from .fmu_base import GroundsimSlave
+from .fmu_base import GroundsimSlave, tuple_getter
 
 
 class StructureSlave(GroundsimSlave):
@@ -26,6 +26,8 @@ class StructureSlave(GroundsimSlave):
         super().__init__(**kwargs)
         self._in = self.refs(*(v.name for v in STRUCTURE_INPUTS))
         self._out = self.refs(*(v.name for v in STRUCTURE_OUTPUTS))
+        self._inputs_of = tuple_getter(self._in)
+        self._force_refs = self._out[:3]
 
     def _inputs(self) -> tuple[float, tuple[float, float, float], tuple[float, float, float]]:
         v, i = self.values, self._in
@@ -43,10 +45,12 @@ class StructureSlave(GroundsimSlave):
             return False
         if self.model is not None and self._failure is None:
             v = self.values
-            if not math.isfinite(sum([v[k] for k in self._in])):
+            if not math.isfinite(sum(self._inputs_of(v))):
                 return True  # non-finite inputs: do_step rejects them with a message
             force = self.model.force(*self._inputs())
-            for ref, f in zip(self._out[:3], force):
+            if hasattr(force, "tolist"):  # an array: its items as Python floats in one call
+                force = force.tolist()
+            for ref, f in zip(self._force_refs, force):
                 v[ref] = float(f)
         return True
 

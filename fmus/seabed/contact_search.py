@@ -281,70 +281,103 @@ class ContactGrid:
     def cast(
         self, ox: float, oy: float, oz: float, dx: float, dy: float, dz: float
     ) -> tuple[float, int]:
-        """Nearest panel hit of the ray o + t d (t >= 0) by marching the blocks it crosses."""
-        lo, hi, h = self._lo, self._hi, self.block_size
-        o = (float(ox), float(oy), float(oz))
+        """Nearest panel hit of the ray o + t d (t >= 0) by marching the blocks it crosses.
+
+        Written out per axis (x, y, z) in scalar arithmetic: the same operations in the same
+        order as a loop over the axes, without its tuple and list building (half the cost of
+        a cast of the rock case, which visits two blocks on average)."""
+        (lox, loy, loz), (hix, hiy, hiz), h = self._lo, self._hi, self.block_size
+        ox, oy, oz = float(ox), float(oy), float(oz)
         # a direction component below 1e-12 (unit ray) is treated as parallel to that slab:
         # the drift over the grid (< 1e-9 m per km) stays inside the panels' padding
-        d = tuple(0.0 if abs(c) < 1e-12 else float(c) for c in (dx, dy, dz))
+        ddx = 0.0 if abs(dx) < 1e-12 else float(dx)
+        ddy = 0.0 if abs(dy) < 1e-12 else float(dy)
+        ddz = 0.0 if abs(dz) < 1e-12 else float(dz)
+        # the ray's parameter range inside the grid (slabs x, y, z in turn)
         t0, t1 = 0.0, math.inf
-        for a in range(3):
-            if d[a] == 0.0:
-                if o[a] < lo[a] or o[a] > hi[a]:
-                    return _MISS
-                continue
-            ta = (lo[a] - o[a]) / d[a]
-            tb = (hi[a] - o[a]) / d[a]
+        if ddx == 0.0:
+            if ox < lox or ox > hix:
+                return _MISS
+        else:
+            ta = (lox - ox) / ddx
+            tb = (hix - ox) / ddx
             if ta > tb:
                 ta, tb = tb, ta
-            t0 = max(t0, ta)
-            t1 = min(t1, tb)
+            if ta > t0:
+                t0 = ta
+            if tb < t1:
+                t1 = tb
+        if ddy == 0.0:
+            if oy < loy or oy > hiy:
+                return _MISS
+        else:
+            ta = (loy - oy) / ddy
+            tb = (hiy - oy) / ddy
+            if ta > tb:
+                ta, tb = tb, ta
+            if ta > t0:
+                t0 = ta
+            if tb < t1:
+                t1 = tb
+        if ddz == 0.0:
+            if oz < loz or oz > hiz:
+                return _MISS
+        else:
+            ta = (loz - oz) / ddz
+            tb = (hiz - oz) / ddz
+            if ta > tb:
+                ta, tb = tb, ta
+            if ta > t0:
+                t0 = ta
+            if tb < t1:
+                t1 = tb
         if t0 > t1:
             return _MISS
         nx, ny, nz = self.shape
-        n = (nx, ny, nz)
-        cell = [0, 0, 0]
-        step = [0, 0, 0]
-        t_next = [math.inf, math.inf, math.inf]
-        t_delta = [math.inf, math.inf, math.inf]
-        for a in range(3):
-            p = o[a] + t0 * d[a]
-            c = int(math.floor((p - lo[a]) / h))
-            c = min(max(c, 0), n[a] - 1)
-            cell[a] = c
-            if d[a] > 0.0:
-                step[a] = 1
-                t_next[a] = (lo[a] + (c + 1) * h - o[a]) / d[a]
-                t_delta[a] = h / d[a]
-            elif d[a] < 0.0:
-                step[a] = -1
-                t_next[a] = (lo[a] + c * h - o[a]) / d[a]
-                t_delta[a] = -h / d[a]
+        floor, inf = math.floor, math.inf
+        # the entry block and, per axis, the step, the next boundary and the boundary spacing
+        cx = min(max(int(floor((ox + t0 * ddx - lox) / h)), 0), nx - 1)
+        sx, tnx, tdx = 0, inf, inf
+        if ddx > 0.0:
+            sx, tnx, tdx = 1, (lox + (cx + 1) * h - ox) / ddx, h / ddx
+        elif ddx < 0.0:
+            sx, tnx, tdx = -1, (lox + cx * h - ox) / ddx, -h / ddx
+        cy = min(max(int(floor((oy + t0 * ddy - loy) / h)), 0), ny - 1)
+        sy, tny, tdy = 0, inf, inf
+        if ddy > 0.0:
+            sy, tny, tdy = 1, (loy + (cy + 1) * h - oy) / ddy, h / ddy
+        elif ddy < 0.0:
+            sy, tny, tdy = -1, (loy + cy * h - oy) / ddy, -h / ddy
+        cz = min(max(int(floor((oz + t0 * ddz - loz) / h)), 0), nz - 1)
+        sz, tnz, tdz = 0, inf, inf
+        if ddz > 0.0:
+            sz, tnz, tdz = 1, (loz + (cz + 1) * h - oz) / ddz, h / ddz
+        elif ddz < 0.0:
+            sz, tnz, tdz = -1, (loz + cz * h - oz) / ddz, -h / ddz
         blocks = self._blocks
         best_t, best_k = _MISS
-        cx, cy, cz = cell
         while True:
             panels = blocks.get((cx * ny + cy) * nz + cz)
             if panels is not None:
                 t, k = panels.nearest(ox, oy, oz, dx, dy, dz)
                 if k >= 0 and (t < best_t or (t == best_t and k < best_k)):
                     best_t, best_k = t, k
-            t_exit = min(t_next)
+            t_exit = min(tnx, tny, tnz)
             if best_t < t_exit or t_exit > t1:
                 break  # every later block lies beyond the hit (or beyond the grid)
-            if t_next[0] == t_exit:
-                cx += step[0]
-                t_next[0] += t_delta[0]
+            if tnx == t_exit:
+                cx += sx
+                tnx += tdx
                 if cx < 0 or cx >= nx:
                     break
-            elif t_next[1] == t_exit:
-                cy += step[1]
-                t_next[1] += t_delta[1]
+            elif tny == t_exit:
+                cy += sy
+                tny += tdy
                 if cy < 0 or cy >= ny:
                     break
             else:
-                cz += step[2]
-                t_next[2] += t_delta[2]
+                cz += sz
+                tnz += tdz
                 if cz < 0 or cz >= nz:
                     break
         return best_t, best_k

@@ -48,7 +48,6 @@ import uuid
 from collections.abc import Callable
 from typing import Any, ClassVar
 from xml.etree.ElementTree import Element, SubElement
-from xml.sax.saxutils import unescape
 
 from pythonfmu import Fmi2Slave
 from pythonfmu.default_experiment import DefaultExperiment
@@ -63,6 +62,19 @@ _MD_NAMES: dict[str, tuple[list[str], str | None]] = {}
 #: the name attribute of each ScalarVariable element, and the entities an attribute may use
 _VARIABLE_NAME = re.compile(r"<ScalarVariable\s[^>]*?\bname\s*=\s*[\"']([^\"']*)[\"']")
 _XML_QUOTES = {"&quot;": '"', "&apos;": "'"}
+
+
+def _unescape(text: str) -> str:
+    """An attribute value's text with the five predefined XML entities replaced, as
+    ``xml.sax.saxutils.unescape(text, _XML_QUOTES)`` does (same replacements, same order,
+    ``&amp;`` last); that module imports ``urllib.request`` and with it http, email, ssl and
+    socket, 20-45 ms of every FMU's first instantiation in a process."""
+    text = text.replace("&lt;", "<").replace("&gt;", ">")
+    for entity, character in _XML_QUOTES.items():
+        text = text.replace(entity, character)
+    return text.replace("&amp;", "&")
+
+
 #: (class, model name, feedthrough) -> (its VARIABLES, their GUID)
 _GUIDS: dict[tuple[Any, ...], tuple[tuple[Variable, ...], uuid.UUID]] = {}
 #: the guid attribute of the root element fmiModelDescription (the first element of the file)
@@ -354,7 +366,7 @@ class GroundsimSlave(Fmi2Slave):
             text = md.read_text(encoding="utf-8", errors="replace")
             found = _GUID_ATTRIBUTE.search(text)
             known = (
-                [unescape(n, _XML_QUOTES) for n in _VARIABLE_NAME.findall(text)],
+                [_unescape(n) for n in _VARIABLE_NAME.findall(text)],
                 None if found is None else found.group(1),
             )
             _MD_NAMES[str(md)] = known

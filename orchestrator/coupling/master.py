@@ -333,8 +333,9 @@ def _cached_extraction(p: Path, validate: bool) -> tuple[str, Any] | None:
             shutil.rmtree(tmp, ignore_errors=True)
         _prune_extraction_cache(root, entry)
     else:
-        try:
-            os.utime(entry)  # in use: not pruned
+        try:  # in use: not pruned (renewed at most daily: a utime costs 1-2 ms here)
+            if entry.stat().st_mtime < _time.time() - 86400.0:
+                os.utime(entry)
         except OSError:  # pragma: no cover
             pass
     if fresh_md:

@@ -17,6 +17,9 @@ machine):
   (``interop.osp.run_libcosim``), in its own process;
 - with ``--soft``: ``examples/soft_grounding_test1.toml`` and its peak memory (max RSS).
 
+Each cell also gives the median CPU time (user + system) of that command's process, which
+drifts less than the wall time on a machine other jobs share.
+
 ``--baseline-python PY`` runs the groundsim rows again with another interpreter whose
 ``groundsim`` is an earlier checkout (a virtual environment with that checkout installed in
 editable mode), so before and after are measured in one run; ratios are baseline / now.
@@ -31,6 +34,7 @@ from __future__ import annotations
 import argparse
 import os
 import platform
+import resource
 import statistics
 import subprocess
 import sys
@@ -99,12 +103,27 @@ def child_environment() -> dict[str, str]:
     return env
 
 
-def timed(command: list[str], env: dict[str, str]) -> float:
+#: CPU seconds (user + system) of each command, by the same keys as the wall times
+CPU: dict[tuple[str, str], list[float]] = {}
+
+
+def _children_cpu() -> float:
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
+def timed(command: list[str], env: dict[str, str], key: tuple[str, str] | None = None) -> float:
+    """Wall seconds of ``command`` from start to exit; with ``key``, its CPU seconds (user +
+    system of the child, which on a shared machine drift less than the wall time) go to
+    ``CPU[key]``."""
+    cpu = _children_cpu()
     start = time.perf_counter()
     proc = subprocess.run(command, capture_output=True, text=True, env=env)
     wall = time.perf_counter() - start
     if proc.returncode != 0:
         raise SystemExit(f"{' '.join(command)}: status {proc.returncode}\n{proc.stderr[-2000:]}")
+    if key is not None:
+        CPU.setdefault(key, []).append(_children_cpu() - cpu)
     return wall
 
 
@@ -176,7 +195,7 @@ def main(argv: list[str] | None = None) -> int:
     walls: dict[tuple[str, str], list[float]] = {key: [] for key in commands}
     for _ in range(args.repeat):
         for key, command in commands.items():
-            walls[key].append(timed(command, env))
+            walls[key].append(timed(command, env, key))
     results = {key: statistics.median(w) for key, w in walls.items()}
 
     print(f"| command | {' | '.join(label for label, _ in interpreters)} |")
@@ -187,24 +206,34 @@ def main(argv: list[str] | None = None) -> int:
             if (case, label) not in results:
                 cells.append("n/a")
                 continue
-            cell = f"{results[(case, label)]:.3f} s"
+            cell = f"{results[(case, label)]:.3f} s ({statistics.median(CPU[(case, label)]):.3f} s CPU)"
             if case.startswith("soft"):
                 cell += f", {peak_kib(commands[(case, label)], env) / 1024:.0f} MiB"
             cells.append(cell)
         print(f"| `groundsim run` {case} | {' | '.join(cells)} |")
     libcosim = results[("libcosim", "now")]
-    print(f"| libcosim, same exported system (`run_libcosim`) | {libcosim:.3f} s |")
+    libcosim_cpu = statistics.median(CPU[("libcosim", "now")])
+    print(
+        f"| libcosim, same exported system (`run_libcosim`) | {libcosim:.3f} s "
+        f"({libcosim_cpu:.3f} s CPU) |"
+    )
     rock = results[("rock, FMI", "now")]
     spread = walls[("rock, FMI", "now")]
     print(f"\nrock, FMI, now: runs {', '.join(f'{w:.3f}' for w in spread)} s")
     print(f"libcosim / groundsim run (rock, FMI): {libcosim / rock:.2f}")
+    rock_cpu = statistics.median(CPU[("rock, FMI", "now")])
+    print(f"libcosim / groundsim run (rock, FMI), CPU time: {libcosim_cpu / rock_cpu:.2f}")
     print(f"direct / FMI (rock): {results[('rock, --direct', 'now')] / rock:.2f}")
     if args.baseline_python:
         for case, _ in cases:
             if case in new_only:
                 continue
             before, now = results[(case, "baseline")], results[(case, "now")]
-            print(f"baseline / now, {case}: {before / now:.2f}")
+            cpu_before = statistics.median(CPU[(case, "baseline")])
+            cpu_now = statistics.median(CPU[(case, "now")])
+            print(
+                f"baseline / now, {case}: {before / now:.2f} (CPU time: {cpu_before / cpu_now:.2f})"
+            )
 
     print("\nphases of one rock run (now):")
     proc = subprocess.run(

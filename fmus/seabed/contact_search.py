@@ -42,7 +42,7 @@ _MISS = (math.inf, -1)
 
 class _PanelTable:
     """What the ray test needs of every panel of a mesh, computed once in array passes:
-    bounding spheres (centre, padded squared radius) and corner + edge vectors (``rows``)."""
+    bounding spheres (centre, padded squared radius) and corner + edge vectors."""
 
     def __init__(self, mesh: HullMesh) -> None:
         corners = mesh.vertices[mesh.triangles]  # (n, 3, 3)
@@ -52,9 +52,8 @@ class _PanelTable:
         self.centre = np.ascontiguousarray(centre)
         # padded so that round-off in the sphere test can never drop a panel the exact test hits
         self.radius2 = (radius * (1.0 + 1e-7) + 1e-9) ** 2
-        #: per panel (v0, e1 = v1 - v0, e2 = v2 - v0), 9 columns; a panel set turns its own
-        #: rows into tuples of floats when it is first tested (most never are)
-        self.rows = np.hstack((v0, corners[:, 1] - v0, corners[:, 2] - v0))
+        rows = np.hstack((v0, corners[:, 1] - v0, corners[:, 2] - v0)).tolist()
+        self.corners = [tuple(row) for row in rows]
 
 
 def _line_projection(
@@ -106,7 +105,8 @@ class _Panels:
         # times the distance; 1e-12 (|c|^2 + |o|^2) bounds it for distances up to 100 m, and
         # beyond the radius (a few panel edges) no panel is kept anyway. |o|^2 comes per ray.
         self.radius2 = table.radius2[index] + 1e-12 * np.einsum("ij,ij->i", centre, centre)
-        self.corners = [tuple(row) for row in table.rows[index].tolist()]
+        corners = table.corners
+        self.corners = [corners[k] for k in self._ids]
 
     def nearest(
         self, ox: float, oy: float, oz: float, dx: float, dy: float, dz: float

@@ -56,6 +56,33 @@ class _PanelTable:
         self.corners = [tuple(row) for row in rows]
 
 
+def _line_projection(
+    ox: float, oy: float, oz: float, dx: float, dy: float, dz: float
+) -> tuple[np.ndarray, float]:
+    """(P, pad) for the line o + t d: a (4, 2) matrix whose product with a row
+    (x, y, z, 1) gives that point's two coordinates across the line (an orthonormal pair
+    e1, e2 perpendicular to d, measured from o), so the squared distance of a point from the
+    line is the sum of their squares; and a bound of the round-off of that sum that does not
+    depend on the point's distance (``_Panels.nearest`` adds it to the test)."""
+    inv = 1.0 / math.sqrt(dx * dx + dy * dy + dz * dz)
+    nx, ny, nz = dx * inv, dy * inv, dz * inv
+    # e1 = n x a / |n x a| with a the axis least aligned with n; e2 = n x e1
+    ax, ay, az = abs(nx), abs(ny), abs(nz)
+    if ax <= ay and ax <= az:
+        ux, uy, uz = 0.0, nz, -ny  # n x (1, 0, 0)
+    elif ay <= az:
+        ux, uy, uz = -nz, 0.0, nx  # n x (0, 1, 0)
+    else:
+        ux, uy, uz = ny, -nx, 0.0  # n x (0, 0, 1)
+    k = 1.0 / math.sqrt(ux * ux + uy * uy + uz * uz)
+    ux, uy, uz = ux * k, uy * k, uz * k
+    vx, vy, vz = ny * uz - nz * uy, nz * ux - nx * uz, nx * uy - ny * ux
+    projection = np.array(
+        (ux, vx, uy, vy, uz, vz, -(ox * ux + oy * uy + oz * uz), -(ox * vx + oy * vy + oz * vz))
+    ).reshape(4, 2)
+    return projection, 1e-12 * (ox * ox + oy * oy + oz * oz)
+
+
 class _Panels:
     """A panel set for the ray test: each panel's bounding sphere (one array pass finds the
     few panels a ray can hit) and its corner and edge vectors for the exact test. Built on
@@ -70,8 +97,14 @@ class _Panels:
     def _build(self) -> None:
         table, index = self._table, self.index
         self._ids = [int(k) for k in index]
-        self.centre = np.ascontiguousarray(table.centre[index])
-        self.radius2 = table.radius2[index]
+        centre = table.centre[index]
+        #: sphere centres as rows (x, y, z, 1), for ``_line_projection``'s matrix
+        self.centre = np.hstack((centre, np.ones((len(index), 1))))
+        # the sphere test's allowance for round-off: a projected coordinate (about 5 terms of
+        # at most |c| + |o|) is off by well under 1e-15 (|c| + |o|), its square by twice that
+        # times the distance; 1e-12 (|c|^2 + |o|^2) bounds it for distances up to 100 m, and
+        # beyond the radius (a few panel edges) no panel is kept anyway. |o|^2 comes per ray.
+        self.radius2 = table.radius2[index] + 1e-12 * np.einsum("ij,ij->i", centre, centre)
         corners = table.corners
         self.corners = [corners[k] for k in self._ids]
 
@@ -83,15 +116,15 @@ class _Panels:
         Only the panels whose bounding sphere the ray's line meets get the exact test
         (Moller & Trumbore 1997), in scalar arithmetic that is the same for a panel in any
         subset, so the grid and the brute-force search agree bit for bit; ties go to the
-        lowest panel index (the index is sorted)."""
+        lowest panel index (the index is sorted). The sphere test only selects: it keeps
+        every panel the exact test can hit (its bounds are padded), so which others it keeps
+        changes no result."""
         if self.centre is None:
             self._build()
-        w = self.centre - (ox, oy, oz)
-        along = w @ (dx, dy, dz)
-        dd = dx * dx + dy * dy + dz * dz
-        # squared distance from each sphere centre to the line, padded for cancellation
-        ww = np.einsum("ij,ij->i", w, w)
-        near = np.flatnonzero(ww - along * along / dd <= self.radius2 + 1e-12 * ww)
+        projection, pad = _line_projection(ox, oy, oz, dx, dy, dz)
+        across = self.centre @ projection  # (n, 2): the centres' coordinates across the line
+        across *= across
+        near = (across @ _PAIR <= self.radius2 + pad).nonzero()[0]
         best_t, best_k = _MISS
         corners, index = self.corners, self._ids
         for j in near.tolist():
@@ -119,6 +152,10 @@ class _Panels:
             if t >= 0.0 and t < best_t:  # strict: the first (lowest index) of equal t's stays
                 best_t, best_k = t, index[j]
         return best_t, best_k
+
+
+#: sums the two squared coordinates of ``_Panels.nearest``'s projection
+_PAIR = np.ones(2)
 
 
 _ALL_PANELS: weakref.WeakKeyDictionary[HullMesh, _Panels] = weakref.WeakKeyDictionary()
@@ -244,70 +281,103 @@ class ContactGrid:
     def cast(
         self, ox: float, oy: float, oz: float, dx: float, dy: float, dz: float
     ) -> tuple[float, int]:
-        """Nearest panel hit of the ray o + t d (t >= 0) by marching the blocks it crosses."""
-        lo, hi, h = self._lo, self._hi, self.block_size
-        o = (float(ox), float(oy), float(oz))
+        """Nearest panel hit of the ray o + t d (t >= 0) by marching the blocks it crosses.
+
+        Written out per axis (x, y, z) in scalar arithmetic: the same operations in the same
+        order as a loop over the axes, without its tuple and list building (half the cost of
+        a cast of the rock case, which visits two blocks on average)."""
+        (lox, loy, loz), (hix, hiy, hiz), h = self._lo, self._hi, self.block_size
+        ox, oy, oz = float(ox), float(oy), float(oz)
         # a direction component below 1e-12 (unit ray) is treated as parallel to that slab:
         # the drift over the grid (< 1e-9 m per km) stays inside the panels' padding
-        d = tuple(0.0 if abs(c) < 1e-12 else float(c) for c in (dx, dy, dz))
+        ddx = 0.0 if abs(dx) < 1e-12 else float(dx)
+        ddy = 0.0 if abs(dy) < 1e-12 else float(dy)
+        ddz = 0.0 if abs(dz) < 1e-12 else float(dz)
+        # the ray's parameter range inside the grid (slabs x, y, z in turn)
         t0, t1 = 0.0, math.inf
-        for a in range(3):
-            if d[a] == 0.0:
-                if o[a] < lo[a] or o[a] > hi[a]:
-                    return _MISS
-                continue
-            ta = (lo[a] - o[a]) / d[a]
-            tb = (hi[a] - o[a]) / d[a]
+        if ddx == 0.0:
+            if ox < lox or ox > hix:
+                return _MISS
+        else:
+            ta = (lox - ox) / ddx
+            tb = (hix - ox) / ddx
             if ta > tb:
                 ta, tb = tb, ta
-            t0 = max(t0, ta)
-            t1 = min(t1, tb)
+            if ta > t0:
+                t0 = ta
+            if tb < t1:
+                t1 = tb
+        if ddy == 0.0:
+            if oy < loy or oy > hiy:
+                return _MISS
+        else:
+            ta = (loy - oy) / ddy
+            tb = (hiy - oy) / ddy
+            if ta > tb:
+                ta, tb = tb, ta
+            if ta > t0:
+                t0 = ta
+            if tb < t1:
+                t1 = tb
+        if ddz == 0.0:
+            if oz < loz or oz > hiz:
+                return _MISS
+        else:
+            ta = (loz - oz) / ddz
+            tb = (hiz - oz) / ddz
+            if ta > tb:
+                ta, tb = tb, ta
+            if ta > t0:
+                t0 = ta
+            if tb < t1:
+                t1 = tb
         if t0 > t1:
             return _MISS
         nx, ny, nz = self.shape
-        n = (nx, ny, nz)
-        cell = [0, 0, 0]
-        step = [0, 0, 0]
-        t_next = [math.inf, math.inf, math.inf]
-        t_delta = [math.inf, math.inf, math.inf]
-        for a in range(3):
-            p = o[a] + t0 * d[a]
-            c = int(math.floor((p - lo[a]) / h))
-            c = min(max(c, 0), n[a] - 1)
-            cell[a] = c
-            if d[a] > 0.0:
-                step[a] = 1
-                t_next[a] = (lo[a] + (c + 1) * h - o[a]) / d[a]
-                t_delta[a] = h / d[a]
-            elif d[a] < 0.0:
-                step[a] = -1
-                t_next[a] = (lo[a] + c * h - o[a]) / d[a]
-                t_delta[a] = -h / d[a]
+        floor, inf = math.floor, math.inf
+        # the entry block and, per axis, the step, the next boundary and the boundary spacing
+        cx = min(max(int(floor((ox + t0 * ddx - lox) / h)), 0), nx - 1)
+        sx, tnx, tdx = 0, inf, inf
+        if ddx > 0.0:
+            sx, tnx, tdx = 1, (lox + (cx + 1) * h - ox) / ddx, h / ddx
+        elif ddx < 0.0:
+            sx, tnx, tdx = -1, (lox + cx * h - ox) / ddx, -h / ddx
+        cy = min(max(int(floor((oy + t0 * ddy - loy) / h)), 0), ny - 1)
+        sy, tny, tdy = 0, inf, inf
+        if ddy > 0.0:
+            sy, tny, tdy = 1, (loy + (cy + 1) * h - oy) / ddy, h / ddy
+        elif ddy < 0.0:
+            sy, tny, tdy = -1, (loy + cy * h - oy) / ddy, -h / ddy
+        cz = min(max(int(floor((oz + t0 * ddz - loz) / h)), 0), nz - 1)
+        sz, tnz, tdz = 0, inf, inf
+        if ddz > 0.0:
+            sz, tnz, tdz = 1, (loz + (cz + 1) * h - oz) / ddz, h / ddz
+        elif ddz < 0.0:
+            sz, tnz, tdz = -1, (loz + cz * h - oz) / ddz, -h / ddz
         blocks = self._blocks
         best_t, best_k = _MISS
-        cx, cy, cz = cell
         while True:
             panels = blocks.get((cx * ny + cy) * nz + cz)
             if panels is not None:
                 t, k = panels.nearest(ox, oy, oz, dx, dy, dz)
                 if k >= 0 and (t < best_t or (t == best_t and k < best_k)):
                     best_t, best_k = t, k
-            t_exit = min(t_next)
+            t_exit = min(tnx, tny, tnz)
             if best_t < t_exit or t_exit > t1:
                 break  # every later block lies beyond the hit (or beyond the grid)
-            if t_next[0] == t_exit:
-                cx += step[0]
-                t_next[0] += t_delta[0]
+            if tnx == t_exit:
+                cx += sx
+                tnx += tdx
                 if cx < 0 or cx >= nx:
                     break
-            elif t_next[1] == t_exit:
-                cy += step[1]
-                t_next[1] += t_delta[1]
+            elif tny == t_exit:
+                cy += sy
+                tny += tdy
                 if cy < 0 or cy >= ny:
                     break
             else:
-                cz += step[2]
-                t_next[2] += t_delta[2]
+                cz += sz
+                tnz += tdz
                 if cz < 0 or cz >= nz:
                     break
         return best_t, best_k

@@ -2,7 +2,9 @@
 
 ``SeabedModel(parameters)`` builds the hull mesh once and, for a rock, its contact grid on
 first use (cached per hull definition, so several instances and resets share them; a soft bed
-never builds the rock's grid, which costs as much as the mesh on a fine hull).
+never builds the rock's grid, which costs as much as the mesh on a fine hull). A soft bed reads
+only its panel tables (``soil_panels``): a fine generated hull's are kept on disk and mapped
+from the files, so a run neither generates the mesh nor holds the tables in memory.
 ``evaluate(eta, nu)`` returns the outputs at a pose without changing any state (the
 orchestrator's direct mode calls it at every Runge-Kutta stage); ``commit(eta, nu, dt)``
 accepts the pose at the end of a step and advances the history (soil loading/unloading,
@@ -14,10 +16,13 @@ nu = (u, v, w, p, q, r) [m/s, rad/s] (body frame), as the ShipDynamics outputs.
 
 from __future__ import annotations
 
+import hashlib
 import math
+import os
 from collections import OrderedDict
 from collections.abc import Mapping
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -37,7 +42,7 @@ from .contact_search import (
 )
 from .parameters import DAMPING_OUTPUTS, VARIABLES
 from .pedersen1994 import Pedersen1994Soil
-from .soft_soil import SoftSeabed
+from .soft_soil import SoftSeabed, SoilPanels
 
 _CACHE: OrderedDict[tuple[Any, ...], _Hull] = OrderedDict()
 _CACHE_SIZE = 4
@@ -144,6 +149,95 @@ def build_hull(parameters: Mapping[str, Any]) -> _Hull:
     return hull
 
 
+#: the soft bed's panel tables of the last few hulls (``soil_panels``), by cache key
+_SOIL_CACHE: OrderedDict[str, SoilPanels] = OrderedDict()
+#: hulls of at least this many panels keep their soft-bed tables on disk: a finer hull costs
+#: about 1 s to generate and tabulate at every run, and 170 MiB while it is built
+SOIL_DISK_CACHE_MIN_PANELS = 100_000
+#: the newest this many hulls' tables are kept on disk (each 150 bytes a panel: 88 MiB for the
+#: examples' 600k-panel hull)
+SOIL_DISK_CACHE_ENTRIES = 8
+#: counted up when the tables' layout changes (their formulas change the source hash)
+SOIL_CACHE_FORMAT = 1
+#: the sources a generated hull's tables are computed by (their bytes are part of the key)
+_SOIL_SOURCES = (Path(__file__).resolve().parents[1] / "common", Path(__file__).resolve().parent)
+
+
+def soil_cache_dir() -> Path:
+    """``$GROUNDSIM_CACHE/soil_panels`` if that variable is set, else
+    ``$XDG_CACHE_HOME/groundsim/soil_panels`` (default ``~/.cache``)."""
+    root = os.environ.get("GROUNDSIM_CACHE")
+    if root:
+        return Path(root) / "soil_panels"
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "groundsim" / "soil_panels"
+
+
+def soil_cache_key(parameters: Mapping[str, Any]) -> str | None:
+    """SHA-256 (hex) of everything a generated hull's soft-bed tables depend on: the hull
+    parameters, ``soil_strip_length``, the source of the hull generator and the tables
+    (``fmus/common`` and ``soft_soil.py``) and ``SOIL_CACHE_FORMAT``; None for a hull read
+    from a mesh or offsets file (built at every run: the file may change)."""
+    if str(parameters["hull_mesh_file"]) or str(parameters["hull_offsets_file"]):
+        return None
+    digest = hashlib.sha256()
+    digest.update(f"groundsim-soil-panels-v{SOIL_CACHE_FORMAT}\n".encode())
+    digest.update(repr(hull_key(parameters)).encode())
+    digest.update(repr(float(parameters["soil_strip_length"])).encode())
+    common, seabed = _SOIL_SOURCES
+    for path in sorted(common.glob("*.py")) + [seabed / "soft_soil.py"]:
+        digest.update(path.name.encode() + b"\n" + path.read_bytes())
+    return digest.hexdigest()
+
+
+def soil_panels(parameters: Mapping[str, Any]) -> SoilPanels:
+    """The soft bed's panel tables of the hull of checked ``parameters``: kept for the last few
+    hulls in this process, and for a generated hull of ``SOIL_DISK_CACHE_MIN_PANELS`` or more
+    on disk (``soil_cache_dir``, read back as a mapping of the files: a run then neither builds
+    the mesh nor holds its tables in memory). The tables are the same bits either way."""
+    key = soil_cache_key(parameters)
+    cached = None if key is None else _SOIL_CACHE.get(key)
+    if cached is not None:
+        _SOIL_CACHE.move_to_end(key)
+        return cached
+    folder = None if key is None else soil_cache_dir() / key
+    panels = None
+    if folder is not None and folder.is_dir():
+        try:
+            panels = SoilPanels.load(folder)
+        except (OSError, ValueError):  # damaged: built again below
+            panels = None
+    if panels is None:
+        panels = SoilPanels.from_mesh(build_hull_mesh(parameters), parameters)
+        if folder is not None and panels.n_panels >= SOIL_DISK_CACHE_MIN_PANELS:
+            try:
+                _write_soil_cache(folder, panels)
+                panels = SoilPanels.load(folder)  # the built copy's memory goes back
+            except (OSError, ValueError):  # no writable cache: keep the tables in memory
+                pass
+    if key is not None:
+        _SOIL_CACHE[key] = panels
+        while len(_SOIL_CACHE) > _CACHE_SIZE:
+            _SOIL_CACHE.popitem(last=False)
+    return panels
+
+
+def _write_soil_cache(folder: Path, panels: SoilPanels) -> None:
+    """Write ``panels`` into ``folder`` (replacing a damaged one) and drop the oldest entries
+    beyond ``SOIL_DISK_CACHE_ENTRIES``."""
+    import shutil
+
+    if folder.exists():
+        shutil.rmtree(folder, ignore_errors=True)
+    panels.save(folder)
+    entries = sorted(
+        (e for e in folder.parent.iterdir() if e.is_dir() and not e.name.endswith(".tmp")),
+        key=lambda e: e.stat().st_mtime,
+    )
+    for old in entries[:-SOIL_DISK_CACHE_ENTRIES]:
+        shutil.rmtree(old, ignore_errors=True)
+
+
 class SeabedModel:
     """Rock or soft sea bed acting on a hull panel mesh; see the module docstring."""
 
@@ -158,10 +252,12 @@ class SeabedModel:
             )
         # Pedersen's closed-form soil model carries its own idealised bow: no hull mesh
         closed_form = p["seabed_type"] == "soft" and p["soil_model"] == "pedersen1994"
+        # a soft bed reads only its panel tables (``soil_panels``), not the mesh
+        tabulated = p["seabed_type"] == "soft" and not closed_form and mesh is None
         if mesh is not None:  # a hull given directly (direct mode, tests): hull parameters unused
             self._hull = _Hull(mesh, float(p["contact_block_size"]))
         else:
-            self._hull = None if closed_form else build_hull(p)
+            self._hull = None if closed_form or tabulated else build_hull(p)
         self.mesh = None if self._hull is None else self._hull.mesh
         self._rock_grid = self._hull.grid if p["seabed_type"] == "rock" else None
         self.seabed_type = p["seabed_type"]
@@ -186,6 +282,8 @@ class SeabedModel:
         self.soil: SoftSeabed | Pedersen1994Soil | None = None
         if closed_form:
             self.soil = Pedersen1994Soil(p)
+        elif tabulated:
+            self.soil = SoftSeabed(p, soil_panels(p))
         elif self.seabed_type == "soft":
             self.soil = SoftSeabed(p, self.mesh)
         self.soil_work = 0.0

@@ -41,7 +41,11 @@ The class is FMI-free; the Seabed FMU adapter and the orchestrator's direct mode
 from __future__ import annotations
 
 import math
+import os
+import shutil
+import tempfile
 from collections.abc import Mapping
+from pathlib import Path
 from typing import Any, Protocol
 
 import numpy as np
@@ -438,6 +442,25 @@ def buried_part(
     return fraction, x_lo, x_hi, y_lo, y_hi, mean_depth
 
 
+def _cross_into(
+    rx: np.ndarray, ry: np.ndarray, rz: np.ndarray, b: np.ndarray, c: np.ndarray
+) -> None:
+    """Cross products r x b along the last axis of ``b`` into ``c`` (same shape), r given by
+    its components ``rx, ry, rz`` (broadcast against ``b[..., 0]``): the operations of
+    ``np.cross`` in its order (the same bits), without its axis handling and copies, which
+    cost more than the arithmetic on a few thousand rows."""
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    tmp = ry * b2
+    np.multiply(rz, b1, out=c[..., 0])
+    np.subtract(tmp, c[..., 0], out=c[..., 0])
+    np.multiply(rz, b0, out=tmp)
+    np.multiply(rx, b2, out=c[..., 1])
+    np.subtract(tmp, c[..., 1], out=c[..., 1])
+    np.multiply(rx, b1, out=tmp)
+    np.multiply(ry, b0, out=c[..., 2])
+    np.subtract(tmp, c[..., 2], out=c[..., 2])
+
+
 def shape_factor(contact_width: float, contact_length: float) -> float:
     """s_gamma = 1 - 0.4 B/L with B <= L (Pedersen 1994 after eq. 14), >= 0.6."""
     if contact_width <= 0.0 or contact_length <= 0.0:
@@ -456,16 +479,147 @@ class PanelMesh(Protocol):
     areas: np.ndarray
 
 
+def _read_only(array: np.ndarray) -> np.ndarray:
+    array.flags.writeable = False
+    return array
+
+
+class SoilPanels:
+    """The per-panel tables of ``SoftSeabed`` on one hull, read-only (instances on the same hull
+    share them; each keeps its own history): panels reordered by body-x strip, counted from the
+    forward end, then by height inside a strip, so strips and cull blocks are contiguous.
+
+    ``panel_table`` (m, 12): centroid x y z, then the corner offsets from it x0 y0 z0 x1 y1 z1
+    x2 y2 z2 (one gather per evaluate); ``normals`` (m, 3), ``areas``, ``strip`` (index of the
+    panel's strip), ``order`` (internal index -> mesh panel index); the cull boxes of blocks of
+    ``CULL_BLOCK`` panels and of super-blocks of ``CULL_SUPER`` blocks (centre, half extent with
+    a relative and an absolute margin, first and end index). ``save`` / ``load`` write and read
+    them as ``.npy`` files; ``load`` maps them from the file, so a run reads from disk only the
+    pages of the panels it touches, not the whole hull.
+    """
+
+    ARRAYS = ("panel_table", "normals", "areas", "strip", "order")
+    BLOCKS = (
+        "block_centre",
+        "block_half",
+        "block_start",
+        "block_stop",
+        "super_centre",
+        "super_half",
+        "super_start",
+        "super_stop",
+    )
+
+    def __init__(self, arrays: Mapping[str, np.ndarray], strip_length: float) -> None:
+        for name in self.ARRAYS + self.BLOCKS:
+            setattr(self, name, _read_only(arrays[name]))
+        self.strip_length = float(strip_length)
+        self.n_panels = int(self.panel_table.shape[0])
+
+    @classmethod
+    def from_mesh(cls, mesh: PanelMesh, parameters: Mapping[str, Any]) -> SoilPanels:
+        """The tables of ``mesh`` with the ``soil_strip_length`` of checked ``parameters``
+        (NaN = 3 median panel lengths, at least 1/400 of the mesh length)."""
+        vertices = np.asarray(mesh.vertices, dtype=float)
+        triangles = np.asarray(mesh.triangles)
+        # built without keeping copies that the evaluation does not read: on the examples'
+        # 600k-panel hull each (m, 3, 3) array is 41 MiB
+        x_corner = vertices[triangles, 0]  # (m, 3) body x of the corners
+        x_lo, x_hi = x_corner.min(axis=1), x_corner.max(axis=1)
+        del x_corner
+        x_min, x_max = float(vertices[:, 0].min()), float(vertices[:, 0].max())
+        strip = parameters["soil_strip_length"]
+        if math.isnan(float(strip)):
+            strip = max(3.0 * float(np.median(x_hi - x_lo)), (x_max - x_min) / 400.0)
+        strip_length = float(strip)
+        del x_lo, x_hi
+        # strips counted from the forward end, where a grounding bow meets the bed: the stem's
+        # strip then always spans the same length aft of the stem, whatever the mesh (counted
+        # from the aft end, its length was the remainder of the hull length, a mesh artefact)
+        strip_of = np.floor((x_max - np.asarray(mesh.centroids)[:, 0]) / strip_length)
+        # order: by strip, then by height inside the strip, so consecutive panels are close
+        order = np.lexsort((np.asarray(mesh.centroids)[:, 2], strip_of))
+        n_panels = len(order)
+        a: dict[str, np.ndarray] = {"order": order}  # internal index -> mesh panel index
+        a["normals"] = np.ascontiguousarray(np.asarray(mesh.normals, dtype=float)[order])
+        a["areas"] = np.ascontiguousarray(np.asarray(mesh.areas, dtype=float)[order])
+        _, strip_index = np.unique(strip_of[order], return_inverse=True)
+        a["strip"] = strip_index.astype(np.intp)
+        del strip_of, strip_index
+        table = np.empty((n_panels, 12))
+        table[:, 0:3] = np.asarray(mesh.centroids, dtype=float)[order]
+        corner_sorted = vertices[triangles[order]]  # (m, 3, 3), internal order
+        # cull blocks: runs of CULL_BLOCK consecutive panels with their body-frame bounding box
+        n_b = (n_panels + CULL_BLOCK - 1) // CULL_BLOCK
+        starts = np.arange(n_b) * CULL_BLOCK
+        lo = np.minimum.reduceat(corner_sorted.min(axis=1), starts, axis=0)
+        hi = np.maximum.reduceat(corner_sorted.max(axis=1), starts, axis=0)
+        np.subtract(corner_sorted, table[:, None, 0:3], out=corner_sorted)  # now the offsets
+        table[:, 3:12] = corner_sorted.reshape(-1, 9)
+        del corner_sorted
+        a["panel_table"] = table
+        a["block_centre"] = 0.5 * (lo + hi)
+        a["block_half"] = 0.5 * (hi - lo) * (1.0 + 1e-9) + 1e-9
+        a["block_start"] = starts
+        a["block_stop"] = np.minimum(starts + CULL_BLOCK, n_panels)
+        # super-blocks: runs of CULL_SUPER blocks, each box enclosing its blocks' boxes
+        super_starts = np.arange(0, n_b, CULL_SUPER)
+        s_lo = np.minimum.reduceat(lo, super_starts, axis=0)
+        s_hi = np.maximum.reduceat(hi, super_starts, axis=0)
+        a["super_centre"] = 0.5 * (s_lo + s_hi)
+        a["super_half"] = 0.5 * (s_hi - s_lo) * (1.0 + 1e-9) + 1e-9
+        a["super_start"] = super_starts
+        a["super_stop"] = np.minimum(super_starts + CULL_SUPER, n_b)
+        return cls(a, strip_length)
+
+    def save(self, folder: Path) -> None:
+        """Write the tables as ``<name>.npy`` files into the new folder ``folder``, atomically:
+        a temporary folder beside it, renamed (a folder another process wrote first is kept)."""
+        folder.parent.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(dir=folder.parent, prefix=folder.name + ".", suffix=".tmp"))
+        try:
+            for name in self.ARRAYS + self.BLOCKS:
+                np.save(tmp / f"{name}.npy", getattr(self, name), allow_pickle=False)
+            np.save(tmp / "strip_length.npy", np.array(self.strip_length), allow_pickle=False)
+            try:
+                os.rename(tmp, folder)
+            except OSError:  # written meanwhile by another process
+                pass
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+    @classmethod
+    def load(cls, folder: Path) -> SoilPanels:
+        """The tables ``save`` wrote into ``folder``, mapped from the files (read-only). Raises
+        OSError or ValueError for a missing, short or inconsistent file."""
+        arrays = {}
+        for name in cls.ARRAYS + cls.BLOCKS:
+            mapped = np.load(folder / f"{name}.npy", mmap_mode="r", allow_pickle=False)
+            arrays[name] = np.asarray(mapped)  # a plain array on the mapping (no subclass)
+        m = arrays["panel_table"].shape
+        if (
+            len(m) != 2
+            or m[1] != 12
+            or arrays["normals"].shape != (m[0], 3)
+            or any(arrays[k].shape != (m[0],) for k in ("areas", "strip", "order"))
+            or arrays["block_stop"][-1] != m[0]
+        ):
+            raise ValueError(f"inconsistent soil panel tables in {folder}")
+        strip_length = float(np.load(folder / "strip_length.npy", allow_pickle=False))
+        return cls(arrays, strip_length)
+
+
 class SoftSeabed:
     """Pedersen's soil reaction on a hull panel mesh resting on / ploughing a sloping sand bed.
 
     ``parameters``: a mapping holding (at least the non-default of) ``SOIL_PARAMETERS``; other
     keys (the rest of the Seabed FMU's parameters) are ignored; values are range-checked here
     too, so a direct-mode caller gets the same ``ParameterError`` as the FMU.
-    ``mesh``: closed hull mesh in the body frame with outward normals.
+    ``mesh``: closed hull mesh in the body frame with outward normals, or its ``SoilPanels``
+    (built for the same ``soil_strip_length``; shared by instances, which keep their own history).
     """
 
-    def __init__(self, parameters: Mapping[str, Any], mesh: PanelMesh) -> None:
+    def __init__(self, parameters: Mapping[str, Any], mesh: PanelMesh | SoilPanels) -> None:
         given = {k: parameters[k] for k in SOIL_PARAMETER_NAMES if k in parameters}
         p = check_parameters(SOIL_PARAMETERS, given)
         self.parameters = p
@@ -500,59 +654,13 @@ class SoftSeabed:
         self.tan_dilation = math.tan(psi)
         self.rho_g = self.rho_w * GRAVITY
 
-        # --- per-panel data, reordered by body-x strip (so strips are contiguous) ----------
-        vertices = np.asarray(mesh.vertices, dtype=float)
-        triangles = np.asarray(mesh.triangles)
-        # built without keeping copies that the evaluation does not read: on the examples'
-        # 600k-panel hull each (m, 3, 3) array is 41 MiB
-        x_corner = vertices[triangles, 0]  # (m, 3) body x of the corners
-        x_lo, x_hi = x_corner.min(axis=1), x_corner.max(axis=1)
-        del x_corner
-        x_min, x_max = float(vertices[:, 0].min()), float(vertices[:, 0].max())
-        strip = p["soil_strip_length"]
-        if math.isnan(float(strip)):
-            strip = max(3.0 * float(np.median(x_hi - x_lo)), (x_max - x_min) / 400.0)
-        self.strip_length = float(strip)
-        # strips counted from the forward end, where a grounding bow meets the bed: the stem's
-        # strip then always spans the same length aft of the stem, whatever the mesh (counted
-        # from the aft end, its length was the remainder of the hull length, a mesh artefact)
-        strip_of = np.floor((x_max - np.asarray(mesh.centroids)[:, 0]) / self.strip_length)
-        # order: by strip, then by height inside the strip, so consecutive panels are close
-        order = np.lexsort((np.asarray(mesh.centroids)[:, 2], strip_of))
-        self.order = order  # internal index -> mesh panel index
-        self.n_panels = len(order)
-        centroids = np.asarray(mesh.centroids, dtype=float)[order]
-        self.normals = np.ascontiguousarray(np.asarray(mesh.normals, dtype=float)[order])
-        self.areas = np.ascontiguousarray(np.asarray(mesh.areas, dtype=float)[order])
-        self.cx, self.cy, self.cz = (np.ascontiguousarray(c) for c in centroids.T)
-        _, self.strip = np.unique(strip_of[order], return_inverse=True)
-        self.strip = self.strip.astype(np.intp)
-        del strip_of
-        corner_sorted = vertices[triangles[order]]  # (m, 3, 3), internal order
-        # cull blocks: runs of CULL_BLOCK consecutive panels with their body-frame bounding box
-        n_b = (self.n_panels + CULL_BLOCK - 1) // CULL_BLOCK
-        starts = np.arange(n_b) * CULL_BLOCK
-        lo = np.minimum.reduceat(corner_sorted.min(axis=1), starts, axis=0)
-        hi = np.maximum.reduceat(corner_sorted.max(axis=1), starts, axis=0)
-        # centroid, then the corner offsets from it (x0 y0 z0 x1 y1 z1 x2 y2 z2: the vertical
-        # extent of each panel) side by side: one gather per evaluate
-        self.panel_table = np.empty((self.n_panels, 12))
-        self.panel_table[:, 0:3] = centroids
-        np.subtract(corner_sorted, centroids[:, None, :], out=corner_sorted)  # now the offsets
-        self.panel_table[:, 3:12] = corner_sorted.reshape(-1, 9)
-        del centroids, corner_sorted
-        self.block_centre = 0.5 * (lo + hi)
-        self.block_half = 0.5 * (hi - lo) * (1.0 + 1e-9) + 1e-9
-        self.block_start = starts
-        self.block_stop = np.minimum(starts + CULL_BLOCK, self.n_panels)
-        # super-blocks: runs of CULL_SUPER blocks, each box enclosing its blocks' boxes
-        super_starts = np.arange(0, n_b, CULL_SUPER)
-        s_lo = np.minimum.reduceat(lo, super_starts, axis=0)
-        s_hi = np.maximum.reduceat(hi, super_starts, axis=0)
-        self.super_centre = 0.5 * (s_lo + s_hi)
-        self.super_half = 0.5 * (s_hi - s_lo) * (1.0 + 1e-9) + 1e-9
-        self.super_start = super_starts
-        self.super_stop = np.minimum(super_starts + CULL_SUPER, n_b)
+        # --- per-panel data (``SoilPanels``): shared, read-only; the history is our own ------
+        panels = mesh if isinstance(mesh, SoilPanels) else SoilPanels.from_mesh(mesh, p)
+        self.panels = panels
+        self.strip_length = panels.strip_length
+        self.n_panels = panels.n_panels
+        for name in SoilPanels.ARRAYS + SoilPanels.BLOCKS:
+            setattr(self, name, getattr(panels, name))
         #: last pose, its contact and its super-block gap bounds (the commit re-reads the pose
         #: its step ended on; the clearance out of contact reuses the bounds)
         self._last_pose: tuple[np.ndarray, np.ndarray, dict[str, Any] | None, np.ndarray] | None = (
@@ -766,15 +874,34 @@ class SoftSeabed:
         if (
             last is not None
             and last[0] is geo
-            and last[1] == self._history_version
             and np.array_equal(last[2], nu)
             and np.array_equal(last[3], nu_dot)
         ):
-            return geo, last[4]  # the same pose, velocities and history (velocity_jacobian)
+            if last[1] == self._history_version:
+                return geo, last[4]  # the same pose, velocities and history
+            # the same pose and velocities after a commit (``velocity_jacobian``): only the
+            # bearing's mobilisation depends on the history
+            out = self._history_terms(geo, dict(last[4]))
+        else:
+            out = self._history_terms(geo, self._motion_terms(geo, nu, nu_dot))
+        self._last_reaction = (
+            geo,
+            self._history_version,
+            np.array(nu, dtype=float),
+            np.array(nu_dot, dtype=float),
+            out,
+        )
+        return geo, out
+
+    def _motion_terms(
+        self, geo: dict[str, Any], nu: np.ndarray, nu_dot: np.ndarray
+    ) -> dict[str, Any]:
+        """The parts of the reaction at a contact that do not depend on the bearing's history:
+        the panels' motion, the pore pressure and the stresses but the bearing's mobilisation."""
         idx = geo["idx"]
         n = geo["normals"]
         nx, ny, nz = n[:, 0], n[:, 1], n[:, 2]
-        rx, ry, rz = self.cx[idx], self.cy[idx], self.cz[idx]
+        rx, ry, rz = (self.panel_table[idx, k] for k in range(3))
         area = self.areas[idx] * geo["buried"]
         u, v, w, p, q, rr = (float(x) for x in nu)
         ud, vd, wd, pd, qd, rd = (float(x) for x in nu_dot)
@@ -838,50 +965,48 @@ class SoftSeabed:
         p_raw = p_pore
         p_pore = np.maximum(p_pore, 0.0)
 
-        # drained rupture: bearing under bottom panels, passive pressure on the others
-        bottom = geo["bottom"]
-        compression = geo["depth_normal"] - self.plastic[idx]
-        yield_distance = self.mobilisation * geo["b_max"]
-        mobilised = np.minimum(np.maximum(compression / yield_distance, 0.0), 1.0)
+        # drained rupture: bearing under bottom panels (mobilised in ``_history_terms``),
+        # passive pressure on the others
         s_gamma = shape_factor(geo["b_max"], geo["l_max"])
         g_gamma = np.maximum(1.0 - geo["tan_beta"], 0.0) ** 2
         q_max = (0.5 * self.gamma * self.n_gamma * s_gamma) * geo["width_bottom"] * g_gamma
         release = np.minimum(np.maximum(1.0 + v_n / self.v_reg, 0.0), 1.0)
         e_side = (self.gamma * self.k_gamma) * geo["h_vert"] * release
-        sigma = np.where(bottom, q_max * mobilised, e_side)
-
-        # panel forces on the hull: normal -(p) A n, Coulomb friction against sliding
-        pa = (p_pore + sigma) * area
         tx, ty, tz = vx - v_n * nx, vy - v_n * ny, vz - v_n * nz
-        fric = (-self.mu) * pa / np.sqrt(tx * tx + ty * ty + tz * tz + self.v_reg * self.v_reg)
-        fx = fric * tx - pa * nx
-        fy = fric * ty - pa * ny
-        fz = fric * tz - pa * nz
-        out = {
-            "f": (fx, fy, fz),
+        return {
             "r": (rx, ry, rz),
             "area": area,
             "p_pore": p_pore,
             "p_dilatancy": p_dilatancy,
-            "sigma": sigma,
-            "pa": pa,
-            "fric": fric,
             "t": (tx, ty, tz),
             "s_gamma": s_gamma,
+            "q_max": q_max,
+            "e_side": e_side,
+            "slip": np.sqrt(tx * tx + ty * ty + tz * tz + self.v_reg * self.v_reg),
             # for ``velocity_jacobian``
             "v_n": v_n,
             "ub_dot": ub_dot,
             "p_raw": p_raw,
             "release": release,
         }
-        self._last_reaction = (
-            geo,
-            self._history_version,
-            np.array(nu, dtype=float),
-            np.array(nu_dot, dtype=float),
-            out,
-        )
-        return geo, out
+
+    def _history_terms(self, geo: dict[str, Any], out: dict[str, Any]) -> dict[str, Any]:
+        """``out`` of ``_motion_terms`` completed with what depends on the bearing's history
+        (the plastic offsets): the stresses ``sigma``, the panel forces ``f``, ``pa``, ``fric``."""
+        compression = geo["depth_normal"] - self.plastic[geo["idx"]]
+        yield_distance = self.mobilisation * geo["b_max"]
+        mobilised = np.minimum(np.maximum(compression / yield_distance, 0.0), 1.0)
+        sigma = np.where(geo["bottom"], out["q_max"] * mobilised, out["e_side"])
+        # panel forces on the hull: normal -(p) A n, Coulomb friction against sliding
+        pa = (out["p_pore"] + sigma) * out["area"]
+        fric = (-self.mu) * pa / out["slip"]
+        n = geo["normals"]
+        tx, ty, tz = out["t"]
+        out["f"] = (fric * tx - pa * n[:, 0], fric * ty - pa * n[:, 1], fric * tz - pa * n[:, 2])
+        out["sigma"] = sigma
+        out["pa"] = pa
+        out["fric"] = fric
+        return out
 
     def evaluate(
         self,
@@ -992,21 +1117,23 @@ class SoftSeabed:
         kt = (self.mu * out["pa"] * inv_s**3)[:, None] * t
         fn = fric[:, None] * n
         r = np.stack(out["r"], axis=1)
-        rg, rt, rn, rl = np.cross(r, g), np.cross(r, t), np.cross(r, n), np.cross(r, lead)
-        rkt, rfn = np.cross(r, kt), np.cross(r, fn)
+        # the three pairs of factors (lead, g), (kt, t), (fn, n), each vector beside its moment
+        # r x (.): the 3 x 3 products of a pair are the blocks of one 6 x 6 product
+        m = n.shape[0]
+        w = np.empty((m, 6, 2, 3))
+        for k, x in enumerate((lead, kt, fn, g, t, n)):
+            w[:, k, 0] = x
+        _cross_into(*(c[:, None] for c in out["r"]), w[:, :, 0], w[:, :, 1])
+        p1, p2, p3 = (w[:, k].reshape(m, 6).T @ w[:, k + 3].reshape(m, 6) for k in range(3))
         fr = fric @ r
         fr_cross = np.array(((0.0, -fr[2], fr[1]), (fr[2], 0.0, -fr[0]), (-fr[1], fr[0], 0.0)))
-        c = np.empty((6, 6))
-        c[0:3, 0:3] = -lead.T @ g + kt.T @ t + fric.sum() * np.eye(3) - fn.T @ n
-        c[0:3, 3:6] = -lead.T @ rg + kt.T @ rt - fr_cross - fn.T @ rn
-        c[3:6, 0:3] = -rl.T @ g + rkt.T @ t + fr_cross - rfn.T @ n
-        c[3:6, 3:6] = (
-            -rl.T @ rg
-            + rkt.T @ rt
-            + (fric @ np.einsum("ij,ij->i", r, r)) * np.eye(3)
-            - (fric[:, None] * r).T @ r
-            - rfn.T @ rn
-        )
+        c = -p1 + p2
+        c[0:3, 0:3] += fric.sum() * np.eye(3)
+        c[0:3, 3:6] -= fr_cross
+        c[3:6, 0:3] += fr_cross
+        c[3:6, 3:6] += (fric @ np.einsum("ij,ij->i", r, r)) * np.eye(3)
+        c[3:6, 3:6] -= (fric[:, None] * r).T @ r
+        c -= p3
         return -c
 
     def components(
@@ -1090,8 +1217,9 @@ class SoftSeabed:
         yield_distance = self.mobilisation * geo["b_max"]
         excess = depth - self.plastic[idx] - yield_distance
         flowing = excess > 0.0
-        self.plastic[idx[flowing]] = depth[flowing] - yield_distance
-        self._history_version += 1
+        if flowing.any():  # otherwise the history, and so the reaction, is unchanged
+            self.plastic[idx[flowing]] = depth[flowing] - yield_distance
+            self._history_version += 1
 
     # --- state -------------------------------------------------------------------------
     def get_state(self) -> dict[str, Any]:

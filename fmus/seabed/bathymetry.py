@@ -98,10 +98,13 @@ class BilinearSlope:
 
     # --- the interface the soft-soil model evaluates (shared with ``ChartBathymetry``) -----
     def depth_lower_bound(self, north: Any, east: Any, half_north: Any, half_east: Any) -> Any:
-        """Lower bound of the depth [m] over each horizontal box (centre, half-extents)."""
+        """Lower bound of the depth [m] over each horizontal box (centre, half-extents): the
+        depth at the box's upslope end, exactly its least (the depth never rises seaward: both
+        slopes are >= 0), where the steepest slope times the half-extent bounded it loosely (a
+        box on the gentle upper slope was charged the steep lower one)."""
         s = self.upslope_distance(north, east)
         reach = half_north * abs(self.cos_az) + half_east * abs(self.sin_az)
-        return self.depth_of_distance(s) - self.max_slope * reach
+        return self.depth_of_distance(s + reach)
 
     def normal_in_body(
         self, north: Any, east: Any, rotation: np.ndarray

@@ -445,20 +445,20 @@ def buried_part(
 def _cross_into(
     rx: np.ndarray, ry: np.ndarray, rz: np.ndarray, b: np.ndarray, c: np.ndarray
 ) -> None:
-    """Cross products r x b along the last axis of ``b`` into ``c`` (same shape), r given by
-    its components ``rx, ry, rz`` (broadcast against ``b[..., 0]``): the operations of
-    ``np.cross`` in its order (the same bits), without its axis handling and copies, which
-    cost more than the arithmetic on a few thousand rows."""
-    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    """Cross products r x b into ``c``: ``b`` and ``c`` hold the x, y, z components (``b[0]``,
+    ``b[1]``, ``b[2]``), r is given by its components ``rx, ry, rz`` (broadcast against
+    ``b[0]``). The operations of ``np.cross`` in its order (the same bits), without its axis
+    handling and copies, which cost more than the arithmetic on a few thousand panels."""
+    b0, b1, b2 = b
     tmp = ry * b2
-    np.multiply(rz, b1, out=c[..., 0])
-    np.subtract(tmp, c[..., 0], out=c[..., 0])
+    np.multiply(rz, b1, out=c[0])
+    np.subtract(tmp, c[0], out=c[0])
     np.multiply(rz, b0, out=tmp)
-    np.multiply(rx, b2, out=c[..., 1])
-    np.subtract(tmp, c[..., 1], out=c[..., 1])
+    np.multiply(rx, b2, out=c[1])
+    np.subtract(tmp, c[1], out=c[1])
     np.multiply(rx, b1, out=tmp)
-    np.multiply(ry, b0, out=c[..., 2])
-    np.subtract(tmp, c[..., 2], out=c[..., 2])
+    np.multiply(ry, b0, out=c[2])
+    np.subtract(tmp, c[2], out=c[2])
 
 
 def shape_factor(contact_width: float, contact_length: float) -> float:
@@ -1119,12 +1119,12 @@ class SoftSeabed:
         r = np.stack(out["r"], axis=1)
         # the three pairs of factors (lead, g), (kt, t), (fn, n), each vector beside its moment
         # r x (.): the 3 x 3 products of a pair are the blocks of one 6 x 6 product
-        m = n.shape[0]
-        w = np.empty((m, 6, 2, 3))
+        # (rows: the panels along the last axis, contiguous, for the thousands of a ship at rest)
+        w = np.empty((6, 6, n.shape[0]))
         for k, x in enumerate((lead, kt, fn, g, t, n)):
-            w[:, k, 0] = x
-        _cross_into(*(c[:, None] for c in out["r"]), w[:, :, 0], w[:, :, 1])
-        p1, p2, p3 = (w[:, k].reshape(m, 6).T @ w[:, k + 3].reshape(m, 6) for k in range(3))
+            w[k, 0:3] = x.T
+        _cross_into(*out["r"], w[:, 0:3].transpose(1, 0, 2), w[:, 3:6].transpose(1, 0, 2))
+        p1, p2, p3 = (w[k] @ w[k + 3].T for k in range(3))
         fr = fric @ r
         fr_cross = np.array(((0.0, -fr[2], fr[1]), (fr[2], 0.0, -fr[0]), (-fr[1], fr[0], 0.0)))
         c = -p1 + p2

@@ -81,3 +81,22 @@ def test_soil_parameters_checked_with_located_message():
         SoftSeabed({"soil_grain_shape": "cubic"}, mesh)
     with pytest.raises(ParameterError, match=r"seabed_slope_lower"):
         SoftSeabed({"seabed_slope_lower": 0.0}, mesh)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.floats(-60.0, 500.0),
+    st.floats(-50.0, 50.0),
+    st.floats(0.0, 40.0),
+    st.floats(0.0, 40.0),
+)
+def test_box_depth_bound_is_the_least_depth_over_the_box(s, lateral, half_n, half_e):
+    """The cull's bound over a horizontal box: never above the depth anywhere in it, and equal
+    to the depth at its upslope corner (the depth never rises seaward)."""
+    north, east = at(s, lateral)
+    bound = float(BED.depth_lower_bound(north, east, half_n, half_e))
+    grid = np.linspace(-1.0, 1.0, 9)
+    dn, de = np.meshgrid(grid * half_n, grid * half_e)
+    assert np.all(BED.depth(north + dn, east + de) >= bound - 1e-12)
+    corner = BED.depth(north + half_n, east + half_e)  # upslope is north-east
+    assert bound == pytest.approx(corner, abs=1e-9)

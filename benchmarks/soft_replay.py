@@ -2,6 +2,7 @@
 replayed in lock step in the same process.
 
     python benchmarks/soft_replay.py [--cases 2.5:12,5.1:13,5.1:15] [--baseline-rev e06eb17]
+                                     [--end 14]
 
 Each case is ``examples/soft_grounding_test1.toml`` with ``initial_surge_velocity`` V and
 ``seabed_slope_upper`` 1/X (a Table-1-type run, ``V:X``). It is run once in the co-simulation's
@@ -36,7 +37,9 @@ ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "examples" / "soft_grounding_test1.toml"
 
 
-def record(velocity: float, slope: float) -> tuple[dict[str, Any], list[tuple[Any, ...]]]:
+def record(
+    velocity: float, slope: float, end: float
+) -> tuple[dict[str, Any], list[tuple[Any, ...]]]:
     """The Seabed's parameters and its start/commit calls over a whole run of the case."""
     calls: list[tuple[Any, ...]] = []
     params: dict[str, Any] = {}
@@ -57,6 +60,7 @@ def record(velocity: float, slope: float) -> tuple[dict[str, Any], list[tuple[An
             "ship.initial_surge_velocity": velocity,
             "seabed.seabed_slope_upper": slope,
             "master.direct_coupling": "macro_step",
+            "master.end_time": end,
         }
     )
     model.commit, model.start = recording_commit, recording_start
@@ -118,6 +122,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cases", default="2.5:12,5.1:13,5.1:15")
     parser.add_argument("--baseline-rev", default="e06eb17")
+    parser.add_argument("--end", type=float, default=14.0, help="simulated time [s]")
     args = parser.parse_args(argv)
     base = baseline_soil(args.baseline_rev)
     print(f"baseline soft_soil.py: {args.baseline_rev}")
@@ -125,7 +130,7 @@ def main(argv: list[str] | None = None) -> int:
     print("|---|---|---|---|---|---|---|")
     for case in args.cases.split(","):
         v, x = (float(s) for s in case.split(":"))
-        params, calls = record(v, 1.0 / x)
+        params, calls = record(v, 1.0 / x, args.end)
         r = replay(params, calls, base)
         print(
             f"| {v:g} m/s, 1:{x:g} | {len(calls)} | {r['buried']:.0f} | {r['now_us']:.0f} | "

@@ -25,7 +25,6 @@ import ast
 import hashlib
 import html
 import importlib
-import os
 import re
 import shutil
 import sys
@@ -38,6 +37,7 @@ from platform import python_implementation
 from typing import Any
 
 from groundsim.fmus import FMUS_DIR, ModelCard, model_cards
+from groundsim.fmus.common.cache import cache_root
 
 _SKIP_DIRS = {"__pycache__", "tests", ".pytest_cache"}
 _SKIP_SUFFIXES = {".pyc", ".pyo"}
@@ -288,10 +288,8 @@ def fmu_is_complete(path: Path) -> bool:
 
 
 def default_cache_dir() -> Path:
-    base = os.environ.get("GROUNDSIM_CACHE") or os.path.join(
-        os.environ.get("XDG_CACHE_HOME", os.path.expanduser("~/.cache")), "groundsim"
-    )
-    return Path(base)
+    """The cache root (``fmus.common.cache.cache_root``): the built FMUs live under it."""
+    return cache_root()
 
 
 def ensure_fmus(cache_dir: Path | str | None = None) -> dict[str, Path]:

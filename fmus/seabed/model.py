@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import hashlib
 import math
-import os
 from collections import OrderedDict
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -27,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from ..common.cache import cache_root
 from ..common.frames import point_velocity, rotation_body_to_earth
 from ..common.hull import build_hull_mesh, hull_key
 from ..common.hull_mesh import HullMesh
@@ -164,13 +164,8 @@ _SOIL_SOURCES = (Path(__file__).resolve().parents[1] / "common", Path(__file__).
 
 
 def soil_cache_dir() -> Path:
-    """``$GROUNDSIM_CACHE/soil_panels`` if that variable is set, else
-    ``$XDG_CACHE_HOME/groundsim/soil_panels`` (default ``~/.cache``)."""
-    root = os.environ.get("GROUNDSIM_CACHE")
-    if root:
-        return Path(root) / "soil_panels"
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(base) / "groundsim" / "soil_panels"
+    """``soil_panels`` under the cache root (``fmus.common.cache.cache_root``)."""
+    return cache_root() / "soil_panels"
 
 
 def soil_cache_key(parameters: Mapping[str, Any]) -> str | None:

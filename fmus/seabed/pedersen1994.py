@@ -439,23 +439,21 @@ class Pedersen1994Soil:
         )
         self._bed_normals = np.array(bed._normals)  # outward (into the water), NED
         self._s0 = bed.toe_north * bed.cos_az + bed.toe_east * bed.sin_az
-        self._upslope = np.array((bed.cos_az, bed.sin_az, 0.0))
+        self._upslope = (bed.cos_az, bed.sin_az, 0.0)
         self._last: tuple[bytes, dict[str, Any] | None] | None = None
         self._last_terms: tuple[bytes, Any] | None = None
         self.plastic = 0.0
-        self._bases = {face[0]: face[4] for face in self.bow.faces}
-        # the same as plain floats for the evaluation (see _pieces)
-        self._faces_t = [
+        # the faces as plain floats for the evaluation (see _pieces)
+        self._faces = [
             (name, kind, [tuple(v) for v in points.tolist()], tuple(normal.tolist()))
             for name, kind, points, normal, _ in self.bow.faces
         ]
-        self._normals = {face[0]: face[3] for face in self._faces_t}
-        self._bases_t = {
-            k: (tuple(a.tolist()), tuple(b.tolist())) for k, (a, b) in self._bases.items()
+        self._normals = {face[0]: face[3] for face in self._faces}
+        self._bases = {
+            name: (tuple(u1.tolist()), tuple(u2.tolist()))
+            for name, _, _, _, (u1, u2) in self.bow.faces
         }
         self._cos_beta = tuple(-float(n[2]) for n in self._bed_normals)
-        self._upslope_t = tuple(self._upslope.tolist())
-        self._into_soil_now: list[tuple[float, float, float]] = []
 
     @property
     def plastic(self) -> float:
@@ -473,7 +471,7 @@ class Pedersen1994Soil:
     def _pieces(self, r: np.ndarray, position: np.ndarray) -> tuple[list[dict[str, Any]], float]:
         """Buried parts of every face at a pose (one per face and bed segment), and the smallest
         vertical gap of the faces above the bed (negative in contact)."""
-        ux, uy, uz = self._upslope_t
+        ux, uy, uz = self._upslope
         (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = r.tolist()
         px, py, pz = position.tolist()
         # s(p) = g_s . p + c_s (upslope distance of a body point), z(p) = g_z . p + c_z
@@ -486,7 +484,7 @@ class Pedersen1994Soil:
         gap = math.inf
         pieces = []
         cos_beta_k = self._cos_beta
-        for name, kind, points, normal in self._faces_t:
+        for name, kind, points, normal in self._faces:
             s = [x * gs[0] + y * gs[1] + z * gs[2] + c_s for x, y, z in points]
             s_min, s_max = min(s), max(s)
             for k, (d_k, t_k) in enumerate(self._planes):
@@ -542,7 +540,7 @@ class Pedersen1994Soil:
         if self._last is not None and self._last[0] == key:
             return self._last[1]
         # the bed normals in the body frame (e, into the soil) at this attitude
-        self._into_soil_now = [tuple((-(r.T @ n)).tolist()) for n in self._bed_normals]
+        into_soil = [tuple((-(r.T @ n)).tolist()) for n in self._bed_normals]
         pieces, gap = self._pieces(r, position)
         faces: dict[str, list[dict[str, Any]]] = {}
         for piece in pieces:
@@ -557,7 +555,7 @@ class Pedersen1994Soil:
             centroid = (cx, cy, cz)
             largest = max(parts, key=lambda q: q["area"])
             # the inertia ellipse of the buried part about its centroid (in-plane basis)
-            u1, u2 = self._bases_t[name]
+            u1, u2 = self._bases[name]
             i11 = i22 = i12 = 0.0
             for q in parts:
                 m11, m22, m12 = polygon_second_moments(q["points"], centroid, u1, u2)
@@ -572,7 +570,7 @@ class Pedersen1994Soil:
                 "depth_integral": sum(q["area"] * q["depth"] for q in parts),
                 "max_depth": max(q["max_depth"] for q in parts),
                 "max_depth_normal": max(q["max_depth"] * q["cos_beta"] for q in parts),
-                "into_soil": self._into_soil_now[largest["into_soil"]],
+                "into_soil": into_soil[largest["into_soil"]],
                 "added_volume": elliptic_plate_added_volume(area, aspect),
                 "aspect": aspect,
             }

@@ -36,6 +36,7 @@ from typing import Any
 
 import numpy as np
 
+from ..common.cache import cache_root
 from ..common.constants import GRAVITY
 from ..common.frames import points_to_z_up, rotation_body_to_earth, z_up_matrix_to_body
 from ..common.hull import build_hull_mesh
@@ -445,13 +446,8 @@ def bem_mesh(
 
 
 def default_cache_dir() -> Path:
-    """``$GROUNDSIM_CACHE/hydrodynamics`` if that variable is set, else
-    ``$XDG_CACHE_HOME/groundsim/hydrodynamics`` (default ``~/.cache``)."""
-    root = os.environ.get("GROUNDSIM_CACHE")
-    if root:
-        return Path(root) / "hydrodynamics"
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(base) / "groundsim" / "hydrodynamics"
+    """``hydrodynamics`` under the cache root (``fmus.common.cache.cache_root``)."""
+    return cache_root() / "hydrodynamics"
 
 
 def _capytaine_version() -> str:

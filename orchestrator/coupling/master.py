@@ -283,6 +283,18 @@ def _prune_extraction_cache(root: Path, keep: Path) -> None:
             pass
 
 
+def _read_cosimulation_description(p: Path, validate: bool) -> Any:
+    """The modelDescription of FMU file ``p`` (fmpy), refused unless it is readable and has a
+    co-simulation interface."""
+    try:
+        md = read_model_description(str(p), validate=validate)
+    except Exception as error:
+        raise FmuLoadError(f"{p} is not a readable FMU: {error}") from None
+    if md.coSimulation is None:
+        raise FmuLoadError(f"{p} has no co-simulation interface")
+    return md
+
+
 def _cached_extraction(p: Path, validate: bool) -> tuple[str, Any] | None:
     """The extraction-cache entry of FMU file ``p`` and its model description: extracted once
     per content (the folder is named by the file's SHA-256), reused by every later process.
@@ -315,12 +327,7 @@ def _cached_extraction(p: Path, validate: bool) -> tuple[str, Any] | None:
         md = None
     fresh_md = md is None
     if fresh_md:
-        try:
-            md = read_model_description(str(p), validate=validate)
-        except Exception as error:
-            raise FmuLoadError(f"{p} is not a readable FMU: {error}") from None
-        if md.coSimulation is None:
-            raise FmuLoadError(f"{p} has no co-simulation interface")
+        md = _read_cosimulation_description(p, validate)
     if not entry.is_dir():
         try:
             tmp = Path(tempfile.mkdtemp(prefix=".partial-", dir=root))
@@ -372,12 +379,7 @@ def load_fmu_file(path: Path | str, validate: bool = True) -> FmuFile:
         if cached is not None:
             unzip_dir, md = cached
         else:
-            try:
-                md = read_model_description(str(p), validate=validate)
-            except Exception as error:
-                raise FmuLoadError(f"{p} is not a readable FMU: {error}") from None
-        if md.coSimulation is None:
-            raise FmuLoadError(f"{p} has no co-simulation interface")
+            md = _read_cosimulation_description(p, validate)
         if owned:
             try:
                 folder = tempfile.mkdtemp(prefix="groundsim_fmu_", dir=extraction_folder())

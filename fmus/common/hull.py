@@ -9,11 +9,17 @@ same values.
 
 from __future__ import annotations
 
+import functools
+import hashlib
 import math
+import shutil
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
+from .cache import cache_root, load_arrays, prune_entries, save_arrays
 from .hull_mesh import BOW_SHAPES, STERN_SHAPES, HullMesh, generate_hull, load_mesh
 from .hull_offsets import load_offsets
 from .variables import SHIP_BREADTH_MAX, SHIP_DRAUGHT_MAX, Variable, parameter
@@ -233,8 +239,66 @@ def build_hull_mesh(parameters: Mapping[str, Any]) -> HullMesh:
         return load_offsets(
             offsets_file, length_pp=float(p["length_pp"]), draught=float(p["draught"])
         )
+    return _generated_hull(p)
+
+
+#: a generated hull is kept on disk, ``<cache root>/hull_meshes/<hull_cache_key>``: its
+#: vertices and triangles, from which ``HullMesh`` computes the rest bit for bit. Generating
+#: costs a root search on the displaced volume (0.13 s for the examples' 9 464-panel hull,
+#: about 0.6 s for the soft bed's 601 008 panels) in every process that builds the hull.
+HULL_CACHE_ENTRIES = 16
+#: counted up when an entry's layout changes (the generator's changes change the source hash)
+HULL_CACHE_FORMAT = 1
+#: the generator's sources (their bytes are part of the key)
+_HULL_SOURCES = Path(__file__).resolve().parent
+
+
+def hull_cache_dir() -> Path:
+    """``hull_meshes`` under the cache root (``cache.cache_root``)."""
+    return cache_root() / "hull_meshes"
+
+
+@functools.cache
+def _generator_digest() -> bytes:
+    digest = hashlib.sha256()
+    for path in sorted(_HULL_SOURCES.glob("*.py")):
+        digest.update(path.name.encode() + b"\n" + path.read_bytes())
+    return digest.digest()
+
+
+def hull_cache_key(parameters: Mapping[str, Any]) -> str | None:
+    """SHA-256 (hex) of everything a generated hull depends on: the hull parameters, the
+    source of the generator (``fmus/common``) and ``HULL_CACHE_FORMAT``; None for a hull read
+    from a mesh or offsets file (read at every run: the file may change)."""
+    if str(parameters["hull_mesh_file"]) or str(parameters["hull_offsets_file"]):
+        return None
+    digest = hashlib.sha256()
+    digest.update(f"groundsim-hull-mesh-v{HULL_CACHE_FORMAT}\n".encode())
+    digest.update(repr(hull_key(parameters)).encode())
+    digest.update(_generator_digest())
+    return digest.hexdigest()
+
+
+def _content_digest(vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+    digest = hashlib.sha256(vertices.tobytes())
+    digest.update(triangles.tobytes())
+    return np.frombuffer(digest.digest(), dtype=np.uint8)
+
+
+def _generated_hull(p: Mapping[str, Any]) -> HullMesh:
+    """The generated hull of ``p``: read from its cache entry when there is a sound one, else
+    generated and written there (an unwritable cache is no error: the mesh is returned)."""
+    folder = hull_cache_dir() / hull_cache_key(p)
+    if folder.is_dir():
+        try:
+            a = load_arrays(folder, ("vertices", "triangles", "name", "digest"))
+            if np.array_equal(a["digest"], _content_digest(a["vertices"], a["triangles"])):
+                return HullMesh(a["vertices"], a["triangles"], str(a["name"]))
+        except (OSError, ValueError):
+            pass
+        shutil.rmtree(folder, ignore_errors=True)  # damaged: generated and written again
     try:
-        return generate_hull(
+        mesh = generate_hull(
             length_pp=float(p["length_pp"]),
             breadth=float(p["breadth"]),
             draught=float(p["draught"]),
@@ -257,3 +321,17 @@ def build_hull_mesh(parameters: Mapping[str, Any]) -> HullMesh:
         )
     except ValueError as error:
         raise ValueError(f"hull generation from the parameters failed: {error}") from None
+    try:
+        save_arrays(
+            folder,
+            {
+                "vertices": mesh.vertices,
+                "triangles": mesh.triangles,
+                "name": np.array(mesh.name),
+                "digest": _content_digest(mesh.vertices, mesh.triangles),
+            },
+        )
+        prune_entries(folder.parent, HULL_CACHE_ENTRIES, folder)
+    except OSError:  # no writable cache: the next process generates the hull again
+        pass
+    return mesh

@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from ..common.cache import cache_root
+from ..common.cache import cache_root, prune_entries
 from ..common.frames import point_velocity, rotation_body_to_earth
 from ..common.hull import build_hull_mesh, hull_key
 from ..common.hull_mesh import HullMesh
@@ -225,12 +225,7 @@ def _write_soil_cache(folder: Path, panels: SoilPanels) -> None:
     if folder.exists():
         shutil.rmtree(folder, ignore_errors=True)
     panels.save(folder)
-    entries = sorted(
-        (e for e in folder.parent.iterdir() if e.is_dir() and not e.name.endswith(".tmp")),
-        key=lambda e: e.stat().st_mtime,
-    )
-    for old in entries[:-SOIL_DISK_CACHE_ENTRIES]:
-        shutil.rmtree(old, ignore_errors=True)
+    prune_entries(folder.parent, SOIL_DISK_CACHE_ENTRIES, folder)
 
 
 class SeabedModel:

@@ -41,15 +41,13 @@ The class is FMI-free; the Seabed FMU adapter and the orchestrator's direct mode
 from __future__ import annotations
 
 import math
-import os
-import shutil
-import tempfile
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any, Protocol
 
 import numpy as np
 
+from ..common.cache import load_arrays, save_arrays
 from ..common.constants import (
     ATMOSPHERIC_PRESSURE,
     GRAVITY,
@@ -573,29 +571,17 @@ class SoilPanels:
         return cls(a, strip_length)
 
     def save(self, folder: Path) -> None:
-        """Write the tables as ``<name>.npy`` files into the new folder ``folder``, atomically:
-        a temporary folder beside it, renamed (a folder another process wrote first is kept)."""
-        folder.parent.mkdir(parents=True, exist_ok=True)
-        tmp = Path(tempfile.mkdtemp(dir=folder.parent, prefix=folder.name + ".", suffix=".tmp"))
-        try:
-            for name in self.ARRAYS + self.BLOCKS:
-                np.save(tmp / f"{name}.npy", getattr(self, name), allow_pickle=False)
-            np.save(tmp / "strip_length.npy", np.array(self.strip_length), allow_pickle=False)
-            try:
-                os.rename(tmp, folder)
-            except OSError:  # written meanwhile by another process
-                pass
-        finally:
-            shutil.rmtree(tmp, ignore_errors=True)
+        """Write the tables as ``<name>.npy`` files into the new folder ``folder``, atomically
+        (``fmus.common.cache.save_arrays``)."""
+        arrays = {name: getattr(self, name) for name in self.ARRAYS + self.BLOCKS}
+        arrays["strip_length"] = np.array(self.strip_length)
+        save_arrays(folder, arrays)
 
     @classmethod
     def load(cls, folder: Path) -> SoilPanels:
         """The tables ``save`` wrote into ``folder``, mapped from the files (read-only). Raises
         OSError or ValueError for a missing, short or inconsistent file."""
-        arrays = {}
-        for name in cls.ARRAYS + cls.BLOCKS:
-            mapped = np.load(folder / f"{name}.npy", mmap_mode="r", allow_pickle=False)
-            arrays[name] = np.asarray(mapped)  # a plain array on the mapping (no subclass)
+        arrays = load_arrays(folder, cls.ARRAYS + cls.BLOCKS, mapped=True)
         m = arrays["panel_table"].shape
         if (
             len(m) != 2

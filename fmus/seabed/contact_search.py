@@ -45,15 +45,26 @@ class _PanelTable:
     bounding spheres (centre, padded squared radius) and corner + edge vectors."""
 
     def __init__(self, mesh: HullMesh) -> None:
-        corners = mesh.vertices[mesh.triangles]  # (n, 3, 3)
-        v0 = corners[:, 0]
-        centre = corners.mean(axis=1)
-        radius = np.sqrt(((corners - centre[:, None, :]) ** 2).sum(axis=2).max(axis=1))
-        self.centre = np.ascontiguousarray(centre)
+        # per corner, not as an (n, 3, 3) array: numpy's reductions over a short middle axis
+        # cost 10-20x the same sums written out (the same operations in the same order)
+        v0, v1, v2 = corners = panel_corners(mesh)
+        centre = (v0 + v1 + v2) / 3.0
+        squared = []
+        for v in corners:
+            d = v - centre
+            d *= d
+            squared.append(d[:, 0] + d[:, 1] + d[:, 2])
+        radius = np.sqrt(np.maximum(np.maximum(squared[0], squared[1]), squared[2]))
+        self.centre = centre
         # padded so that round-off in the sphere test can never drop a panel the exact test hits
         self.radius2 = (radius * (1.0 + 1e-7) + 1e-9) ** 2
-        rows = np.hstack((v0, corners[:, 1] - v0, corners[:, 2] - v0)).tolist()
-        self.corners = [tuple(row) for row in rows]
+        self.corners = list(map(tuple, np.hstack((v0, v1 - v0, v2 - v0)).tolist()))
+
+
+def panel_corners(mesh: HullMesh) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The three corners of every panel of ``mesh``, each as an (n, 3) array."""
+    vertices, triangles = mesh.vertices, mesh.triangles
+    return vertices[triangles[:, 0]], vertices[triangles[:, 1]], vertices[triangles[:, 2]]
 
 
 def _line_projection(
@@ -246,14 +257,15 @@ class ContactGrid:
         self._hi = tuple(float(c) for c in self.upper)
         nx, ny, nz = self.shape
         # bin each panel into every block its bounding box (padded by a tiny margin) overlaps
-        tri = mesh.vertices[mesh.triangles]
+        v0, v1, v2 = panel_corners(mesh)
         pad = 1e-9 * float(np.max(hi - lo))
-        bmin = np.floor((tri.min(axis=1) - pad - lo) / h).astype(np.int64)
-        bmax = np.floor((tri.max(axis=1) + pad - lo) / h).astype(np.int64)
+        bmin = np.floor((np.minimum(np.minimum(v0, v1), v2) - pad - lo) / h).astype(np.int64)
+        bmax = np.floor((np.maximum(np.maximum(v0, v1), v2) + pad - lo) / h).astype(np.int64)
         bmin = np.clip(bmin, 0, shape - 1)
         bmax = np.clip(bmax, 0, shape - 1)
-        counts = np.prod(bmax - bmin + 1, axis=1)
-        owner = np.repeat(np.arange(len(tri)), counts)
+        extent = bmax - bmin + 1
+        counts = extent[:, 0] * extent[:, 1] * extent[:, 2]
+        owner = np.repeat(np.arange(len(v0)), counts)
         # enumerate the blocks of each box: offsets within the box in C order
         start = np.repeat(np.cumsum(counts) - counts, counts)
         local = np.arange(len(owner)) - start

@@ -2,9 +2,9 @@
 
 ``$GROUNDSIM_CACHE`` if it is set and not empty, else ``$XDG_CACHE_HOME/groundsim`` (an empty
 ``XDG_CACHE_HOME`` counts as unset), else ``~/.cache/groundsim``. Each cache is a folder under
-it (``fmus-<hash>``, ``extracted``, ``hydrodynamics``, ``soil_panels``, ...). FMI-free: the
-physics (the Seabed's soil tables, the ship's BEM database) and the orchestrator (built FMUs,
-extracted FMU files) share it.
+it (``fmus-<hash>``, ``extracted``, ``hydrodynamics``, ``hull_meshes``, ``soil_panels``).
+FMI-free: the physics (generated hulls, the Seabed's soil tables, the ship's BEM database) and
+the orchestrator (built FMUs, extracted FMU files) share it.
 """
 
 from __future__ import annotations

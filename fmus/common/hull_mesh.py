@@ -85,6 +85,44 @@ class MeshFileError(ValueError):
     """A hull mesh file that cannot be used; the message names the file and the problem."""
 
 
+#: panels per pass of ``panel_geometry``: its temporaries (about ten (n, 3) arrays) stay at a
+#: few MiB; in one pass over the 601 008 panels of the soft examples' hull they peaked at
+#: 90 MiB above the mesh
+GEOMETRY_CHUNK = 1 << 15
+
+
+def panel_geometry(
+    vertices: np.ndarray, triangles: np.ndarray, name: str = "hull"
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Areas (m,), unit normals (m, 3) by the right-hand rule of the corner order, and
+    centroids (m, 3) of the triangles ``triangles`` (m, 3) of ``vertices``, computed in passes
+    of ``GEOMETRY_CHUNK`` panels (each panel's values do not depend on the passes). Raises
+    ValueError naming ``name`` for zero-area panels."""
+    m = len(triangles)
+    areas, normals, centroids = np.empty(m), np.empty((m, 3)), np.empty((m, 3))
+    bad: list[np.ndarray] = []
+    for lo in range(0, m, GEOMETRY_CHUNK):
+        rows = triangles[lo : lo + GEOMETRY_CHUNK]
+        hi = lo + len(rows)
+        p0 = vertices[rows[:, 0]]
+        p1 = vertices[rows[:, 1]]
+        p2 = vertices[rows[:, 2]]
+        cross = np.cross(p1 - p0, p2 - p0)
+        norm = np.linalg.norm(cross, axis=1)
+        if np.any(norm <= 0.0):
+            bad.append(lo + np.flatnonzero(norm <= 0.0))
+            continue
+        areas[lo:hi] = 0.5 * norm
+        normals[lo:hi] = cross / norm[:, None]
+        centroids[lo:hi] = (p0 + p1 + p2) / 3.0
+    if bad:
+        first = np.concatenate(bad)
+        raise ValueError(
+            f"{name}: {len(first)} degenerate (zero-area) triangle(s), first index {first[0]}"
+        )
+    return areas, normals, centroids
+
+
 class HullMesh:
     """A closed, consistently oriented triangular panel mesh in the body frame.
 
@@ -109,19 +147,7 @@ class HullMesh:
         self.name = name
         self.vertices = vertices
         self.triangles = triangles
-        p0 = vertices[triangles[:, 0]]
-        p1 = vertices[triangles[:, 1]]
-        p2 = vertices[triangles[:, 2]]
-        cross = np.cross(p1 - p0, p2 - p0)
-        norm = np.linalg.norm(cross, axis=1)
-        if np.any(norm <= 0.0):
-            bad = np.flatnonzero(norm <= 0.0)
-            raise ValueError(
-                f"{name}: {len(bad)} degenerate (zero-area) triangle(s), first index {bad[0]}"
-            )
-        self.areas = 0.5 * norm
-        self.normals = cross / norm[:, None]
-        self.centroids = (p0 + p1 + p2) / 3.0
+        self.areas, self.normals, self.centroids = panel_geometry(vertices, triangles, name)
         self.bounds = np.array([vertices.min(axis=0), vertices.max(axis=0)])
         # divergence theorem: V = sum over panels of (centroid . n) A / 3
         self.volume = float(
@@ -1269,7 +1295,9 @@ def _check_extent(
 #: kept per panel of a built mesh: vertices, triangles, centroids, normals, areas
 MESH_BYTES_PER_PANEL = 92
 #: peak per panel while a hull is generated: the section rings, the index arrays of the loft
-#: and the corner, cross-product and norm temporaries of ``HullMesh``
+#: and the corner, cross-product and norm temporaries of ``HullMesh`` (290 measured at 35 000
+#: panels; 158 at 140 000 and 124 at 390 000 since ``panel_geometry`` works in passes: an
+#: upper bound for large hulls)
 GENERATED_PEAK_BYTES_PER_PANEL = 290
 #: least peak of a generation, whatever the resolution: the sections of the block-coefficient
 #: solve (``_underwater_volume``), which exceed the mesh's own below about 25 000 panels

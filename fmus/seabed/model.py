@@ -203,7 +203,12 @@ def soil_panels(parameters: Mapping[str, Any]) -> SoilPanels:
         except (OSError, ValueError):  # damaged: built again below
             panels = None
     if panels is None:
-        panels = SoilPanels.from_mesh(build_hull_mesh(parameters), parameters)
+        # from the corners alone: the mesh's areas, normals and centroids are not held beside
+        # the tables (the peak of a hull's first run)
+        mesh = build_hull_mesh(parameters)
+        vertices, triangles = mesh.vertices, mesh.triangles
+        del mesh
+        panels = SoilPanels.from_corners(vertices, triangles, parameters)
         if folder is not None and panels.n_panels >= SOIL_DISK_CACHE_MIN_PANELS:
             try:
                 _write_soil_cache(folder, panels)

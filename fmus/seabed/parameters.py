@@ -220,9 +220,10 @@ VARIABLES: tuple[Variable, ...] = PARAMETERS + INPUTS + OUTPUTS
 # 9 000 to 550 000 panels, with automatic and given contact block sizes of 0.25 to 10 m.
 
 #: soft bed: the soil model's per-panel tables (strip order, corner offsets, panel table) at
-#: their peak while built (242 measured at 35 000 to 390 000 panels; 460 before the tables
-#: stopped copying the centroids; a run that finds them on disk builds neither them nor the mesh)
-SOIL_BYTES_PER_PANEL = 245
+#: their peak while built (162 to 187 measured at 140 000 to 390 000 panels since they are
+#: written in passes; 242 in whole-array passes, 460 before the tables stopped copying the
+#: centroids; a run that finds them on disk builds neither them nor the mesh)
+SOIL_BYTES_PER_PANEL = 190
 #: rock: one occupied block of the contact grid (a panel set of ten small arrays and its key)
 GRID_BYTES_PER_BLOCK = 1300
 #: rock: one panel listed in one block: 80 kept, about 90 more while the panels are binned

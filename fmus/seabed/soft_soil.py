@@ -41,7 +41,7 @@ The class is FMI-free; the Seabed FMU adapter and the orchestrator's direct mode
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any, Protocol
 
@@ -55,6 +55,7 @@ from ..common.constants import (
     SEAWATER_KINEMATIC_VISCOSITY,
     WATER_VAPOUR_PRESSURE,
 )
+from ..common.hull_mesh import panel_geometry
 from ..common.variables import (
     WATER_DEPTH_MAX,
     ParameterError,
@@ -84,6 +85,8 @@ CULL_BLOCK = 24
 #: cull blocks per super-block: a second, coarser level of boxes tested first, so a pose
 #: tests a few hundred boxes, not every block of a 600k-panel hull
 CULL_SUPER = 32
+#: panels per pass of ``SoilPanels``' table build, a multiple of ``CULL_BLOCK``
+TABLE_CHUNK = CULL_BLOCK * 1365
 
 _ZERO_INDEX = np.zeros(1, dtype=np.intp)
 #: corner k+1 of each corner k of a triangle: the far ends of its three edges
@@ -518,13 +521,48 @@ class SoilPanels:
     def from_mesh(cls, mesh: PanelMesh, parameters: Mapping[str, Any]) -> SoilPanels:
         """The tables of ``mesh`` with the ``soil_strip_length`` of checked ``parameters``
         (NaN = 3 median panel lengths, at least 1/400 of the mesh length)."""
-        vertices = np.asarray(mesh.vertices, dtype=float)
-        triangles = np.asarray(mesh.triangles)
-        # built without keeping copies that the evaluation does not read: on the examples'
-        # 600k-panel hull each (m, 3, 3) array is 41 MiB
-        x_corner = vertices[triangles, 0]  # (m, 3) body x of the corners
-        x_lo, x_hi = x_corner.min(axis=1), x_corner.max(axis=1)
-        del x_corner
+        return cls._build(
+            mesh.vertices,
+            mesh.triangles,
+            lambda rows: (mesh.areas[rows], mesh.normals[rows], mesh.centroids[rows]),
+            parameters,
+        )
+
+    @classmethod
+    def from_corners(
+        cls, vertices: np.ndarray, triangles: np.ndarray, parameters: Mapping[str, Any]
+    ) -> SoilPanels:
+        """The tables ``from_mesh`` gives for ``HullMesh(vertices, triangles)``, the same bits,
+        with each panel's area, normal and centroid computed when its rows are written
+        (``hull_mesh.panel_geometry``): the mesh's own (33 MiB on a 600k-panel hull) are
+        never held beside the tables."""
+        return cls._build(
+            vertices, triangles, lambda rows: panel_geometry(vertices, triangles[rows]), parameters
+        )
+
+    @classmethod
+    def _build(
+        cls,
+        vertices: np.ndarray,
+        triangles: np.ndarray,
+        geometry: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]],
+        parameters: Mapping[str, Any],
+    ) -> SoilPanels:
+        """The tables from the corners and ``geometry(rows)`` = (areas, normals, centroids)
+        of the mesh panels ``rows``, written in passes of ``TABLE_CHUNK`` panels (a multiple
+        of ``CULL_BLOCK``, so every cull block lies in one pass): whole-array passes held
+        (m, 3, 3) temporaries of 41 MiB each on the examples' 600k-panel hull."""
+        vertices = np.asarray(vertices, dtype=float)
+        triangles = np.asarray(triangles)
+        n_panels = len(triangles)
+        x_lo, x_hi = np.empty(n_panels), np.empty(n_panels)
+        centre_x, centre_z = np.empty(n_panels), np.empty(n_panels)
+        for lo in range(0, n_panels, TABLE_CHUNK):
+            rows = slice(lo, min(lo + TABLE_CHUNK, n_panels))
+            x_corner = vertices[triangles[rows], 0]  # (k, 3) body x of the corners
+            x_lo[rows], x_hi[rows] = x_corner.min(axis=1), x_corner.max(axis=1)
+            centroid = geometry(rows)[2]
+            centre_x[rows], centre_z[rows] = centroid[:, 0], centroid[:, 2]
         x_min, x_max = float(vertices[:, 0].min()), float(vertices[:, 0].max())
         strip = parameters["soil_strip_length"]
         if math.isnan(float(strip)):
@@ -534,36 +572,40 @@ class SoilPanels:
         # strips counted from the forward end, where a grounding bow meets the bed: the stem's
         # strip then always spans the same length aft of the stem, whatever the mesh (counted
         # from the aft end, its length was the remainder of the hull length, a mesh artefact)
-        strip_of = np.floor((x_max - np.asarray(mesh.centroids)[:, 0]) / strip_length)
+        strip_of = np.floor((x_max - centre_x) / strip_length)
         # order: by strip, then by height inside the strip, so consecutive panels are close
-        order = np.lexsort((np.asarray(mesh.centroids)[:, 2], strip_of))
-        n_panels = len(order)
+        order = np.lexsort((centre_z, strip_of))
+        del centre_x, centre_z
         a: dict[str, np.ndarray] = {"order": order}  # internal index -> mesh panel index
-        a["normals"] = np.ascontiguousarray(np.asarray(mesh.normals, dtype=float)[order])
-        a["areas"] = np.ascontiguousarray(np.asarray(mesh.areas, dtype=float)[order])
         _, strip_index = np.unique(strip_of[order], return_inverse=True)
         a["strip"] = strip_index.astype(np.intp)
         del strip_of, strip_index
+        normals, areas = np.empty((n_panels, 3)), np.empty(n_panels)
         table = np.empty((n_panels, 12))
-        table[:, 0:3] = np.asarray(mesh.centroids, dtype=float)[order]
-        corner_sorted = vertices[triangles[order]]  # (m, 3, 3), internal order
         # cull blocks: runs of CULL_BLOCK consecutive panels with their body-frame bounding box
         n_b = (n_panels + CULL_BLOCK - 1) // CULL_BLOCK
         starts = np.arange(n_b) * CULL_BLOCK
-        lo = np.minimum.reduceat(corner_sorted.min(axis=1), starts, axis=0)
-        hi = np.maximum.reduceat(corner_sorted.max(axis=1), starts, axis=0)
-        np.subtract(corner_sorted, table[:, None, 0:3], out=corner_sorted)  # now the offsets
-        table[:, 3:12] = corner_sorted.reshape(-1, 9)
-        del corner_sorted
-        a["panel_table"] = table
-        a["block_centre"] = 0.5 * (lo + hi)
-        a["block_half"] = 0.5 * (hi - lo) * (1.0 + 1e-9) + 1e-9
+        lo_box, hi_box = np.empty((n_b, 3)), np.empty((n_b, 3))
+        for first in range(0, n_panels, TABLE_CHUNK):
+            part = slice(first, min(first + TABLE_CHUNK, n_panels))
+            rows = order[part]
+            areas[part], normals[part], table[part, 0:3] = geometry(rows)
+            corner = vertices[triangles[rows]]  # (k, 3, 3), internal order
+            blocks = slice(first // CULL_BLOCK, (part.stop + CULL_BLOCK - 1) // CULL_BLOCK)
+            local = starts[blocks] - first
+            lo_box[blocks] = np.minimum.reduceat(corner.min(axis=1), local, axis=0)
+            hi_box[blocks] = np.maximum.reduceat(corner.max(axis=1), local, axis=0)
+            np.subtract(corner, table[part, None, 0:3], out=corner)  # now the offsets
+            table[part, 3:12] = corner.reshape(-1, 9)
+        a["normals"], a["areas"], a["panel_table"] = normals, areas, table
+        a["block_centre"] = 0.5 * (lo_box + hi_box)
+        a["block_half"] = 0.5 * (hi_box - lo_box) * (1.0 + 1e-9) + 1e-9
         a["block_start"] = starts
         a["block_stop"] = np.minimum(starts + CULL_BLOCK, n_panels)
         # super-blocks: runs of CULL_SUPER blocks, each box enclosing its blocks' boxes
         super_starts = np.arange(0, n_b, CULL_SUPER)
-        s_lo = np.minimum.reduceat(lo, super_starts, axis=0)
-        s_hi = np.maximum.reduceat(hi, super_starts, axis=0)
+        s_lo = np.minimum.reduceat(lo_box, super_starts, axis=0)
+        s_hi = np.maximum.reduceat(hi_box, super_starts, axis=0)
         a["super_centre"] = 0.5 * (s_lo + s_hi)
         a["super_half"] = 0.5 * (s_hi - s_lo) * (1.0 + 1e-9) + 1e-9
         a["super_start"] = super_starts

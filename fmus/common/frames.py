@@ -73,7 +73,8 @@ def body_point_to_earth(
 def point_velocity(
     linear_velocity: np.ndarray, angular_velocity: np.ndarray, point: np.ndarray
 ) -> np.ndarray:
-    """Velocity of a rigid-body material point: v + omega x r (all in the same frame).
+    """Velocity of a rigid-body material point: v + omega x r (all in the same frame; arrays
+    or sequences of floats, the same arithmetic either way).
 
     Written out in scalars: ``np.cross`` costs about 10 us per call on 3-vectors, which is
     a third of a contact evaluation in the hot path.

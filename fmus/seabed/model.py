@@ -306,7 +306,7 @@ class SeabedModel:
     ) -> SeabedOutputs:
         """Outputs at pose ``eta`` and velocity ``nu``; ``nu_dot`` (soft bed only) defaults to
         the backward difference of the last two committed steps."""
-        north, east, down, roll, pitch, yaw = (float(x) for x in eta)
+        north, east, down, roll, pitch, yaw = np.asarray(eta, dtype=float).tolist()
         rotation = rotation_body_to_earth(roll, pitch, yaw)
         nu = np.asarray(nu, dtype=float)
         if self.soil is None:
@@ -327,8 +327,10 @@ class SeabedModel:
         res = self._rock_grid.query(tip, (r20, r21, r22))
         if self.flank is not None:
             res = combine_flank(res, self.flank.deepest(tip, rotation))
+        # in Python floats (the same arithmetic as on the arrays, without numpy scalars)
+        v = nu.tolist()
+        velocity = point_velocity(v[0:3], v[3:6], res.point)
         point = np.array(res.point)
-        velocity = point_velocity(nu[:3], nu[3:], point)
         zero = np.zeros(3)
         return SeabedOutputs(
             res.penetration, res.clearance, point, velocity, res.in_contact, zero, zero

@@ -30,6 +30,7 @@ class ShipDynamics(GroundsimSlave):
     def __init__(self, **kwargs: Any) -> None:
         super().__init__(**kwargs)
         self._in = self.refs(*(v.name for v in INPUTS))
+        self._inputs_of = tuple_getter(self._in)
         self._out = self.refs(*OUTPUT_NAMES)
         slots = self.refs(*(v.name for v in CONTACT_SLOT_INPUTS))
         #: value references of contact slots 2..: (fx, fy, fz, px, py, pz) per slot
@@ -52,13 +53,8 @@ class ShipDynamics(GroundsimSlave):
 
     def advance(self, time: float, step_size: float) -> None:
         v = self.values
-        i = self._in
-        loads = (
-            (v[i[0]], v[i[1]], v[i[2]]),
-            (v[i[3]], v[i[4]], v[i[5]]),
-            (v[i[6]], v[i[7]], v[i[8]]),
-            (v[i[9]], v[i[10]], v[i[11]]),
-        )
+        x = self._inputs_of(v)  # contact force, point, external force, moment; rudder, thrust
+        loads = (x[0:3], x[3:6], x[6:9], x[9:12])
         if any(self._slot_forces_of(v)):  # an unused slot holds its start value 0
             further = [
                 ((v[a], v[b], v[c]), (v[d], v[e], v[f]))
@@ -69,8 +65,8 @@ class ShipDynamics(GroundsimSlave):
         damping = self._damping_of(v)
         if any(damping):  # a stiff external damper (a soft bed): integrated with the ship
             matrix = np.array(damping, dtype=float).reshape(6, 6)
-            self.model.advance(step_size, v[i[12]], v[i[13]], loads, damping=matrix)
+            self.model.advance(step_size, x[12], x[13], loads, damping=matrix)
         else:
-            self.model.advance(step_size, v[i[12]], v[i[13]], loads)
+            self.model.advance(step_size, x[12], x[13], loads)
         for ref, x in zip(self._out, self.model.output_values()):
             v[ref] = x

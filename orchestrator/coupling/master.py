@@ -545,7 +545,7 @@ class Instance:
     def set_inputs(self) -> None:
         for setter, vrs, n, ptr, src, buf, signals in self.set_calls:
             if src is not None:
-                np.take(signals, src, out=buf)
+                signals.take(src, out=buf)  # the method: np.take's Python wrapper costs 1.5 us
             status = setter(self.component, vrs, n, ptr)
             if status > 1:
                 raise self.error("fmi2Set (inputs)", status)

@@ -15,7 +15,9 @@ machine):
 - libcosim (libcosimpy) loading and running the same system exported by
   ``groundsim export-osp``, recording every output at the scenario's output interval
   (``interop.osp.run_libcosim``), in its own process;
-- with ``--soft``: ``examples/soft_grounding_test1.toml`` and its peak memory (max RSS).
+- with ``--soft``: ``examples/soft_grounding_test1.toml`` and its peak memory (max RSS), and
+  once more as a hull's first run: in a cache folder that holds only the built FMUs, so the
+  hull is generated and its soil tables are built and written in that process.
 
 Each cell also gives the median CPU time (user + system) of that command's process, which
 drifts less than the wall time on a machine other jobs share.
@@ -26,7 +28,8 @@ editable mode), so before and after are measured in one run; ratios are baseline
 
 Then one more run of the rock case in a process that times its phases (imports, scenario and
 results folder, master build = FMU extraction and instantiation, initialisation = hull mesh
-and contact grid, the stepping loop, results), the breakdown docs/performance.md records.
+and contact grid, the stepping loop, results), the breakdown docs/performance.md records, and
+the goals of docs/performance.md §14 against this run's figures.
 """
 
 from __future__ import annotations
@@ -35,6 +38,7 @@ import argparse
 import os
 import platform
 import resource
+import shutil
 import statistics
 import subprocess
 import sys
@@ -235,6 +239,14 @@ def main(argv: list[str] | None = None) -> int:
                 f"baseline / now, {case}: {before / now:.2f} (CPU time: {cpu_before / cpu_now:.2f})"
             )
 
+    first_run = None
+    if args.soft:
+        first_run = soft_first_run(work, env)
+        print(
+            f"| `groundsim run` soft test 1, FMI, a hull's first run (nothing cached but the "
+            f"FMUs) | {first_run[0]:.3f} s, {first_run[1]:.0f} MiB |"
+        )
+
     print("\nphases of one rock run (now):")
     proc = subprocess.run(
         [sys.executable, "-c", PHASES, str(ROCK), str(work / "phases")],
@@ -251,8 +263,51 @@ def main(argv: list[str] | None = None) -> int:
         total += float(value)
         print(f"  {label:<48} {float(value):.3f} s")
     print(f"  {'sum (interpreter start not included)':<48} {total:.3f} s")
+
+    print("\ngoals (this run's medians):")
+    goals = [
+        ("rock, whole `groundsim run` <= 0.8 s", f"{rock:.3f} s", rock <= 0.8),
+        ("rock, libcosim / groundsim >= 3", f"{libcosim / rock:.2f}", libcosim / rock >= 3.0),
+        (
+            "direct mode at least as fast as FMI",
+            f"{results[('rock, --direct', 'now')] / rock:.2f}",
+            results[("rock, --direct", "now")] <= rock,
+        ),
+    ]
+    if args.soft:
+        soft = results[("soft test 1, FMI", "now")]
+        soft_mib = peak_kib(commands[("soft test 1, FMI", "now")], env) / 1024
+        goals.append(("soft test 1, whole process <= 2 s", f"{soft:.3f} s", soft <= 2.0))
+        goals.append(("soft test 1, <= 200 MB", f"{soft_mib:.0f} MiB", soft_mib * 1.048576 <= 200))
+        assert first_run is not None
+        goals.append(
+            (
+                "soft test 1, <= 200 MB on a hull's first run",
+                f"{first_run[1]:.0f} MiB",
+                first_run[1] * 1.048576 <= 200,
+            )
+        )
+    for label, figure, met in goals:
+        print(f"  {label:<48} {figure:>10}  {'met' if met else 'not met'}")
     print(f"load average {os.getloadavg()[0]:.2f} at the end")
     return 0
+
+
+def soft_first_run(work: Path, env: dict[str, str]) -> tuple[float, float]:
+    """(wall s, max RSS MiB) of soft test 1 in a cache folder holding only the built FMUs: the
+    hull is generated, its soil tables built and written, the FMUs extracted, as on a user's
+    first run of that hull."""
+    from groundsim.orchestrator.fmu_build import ensure_fmus
+
+    built = next(iter(ensure_fmus().values())).parent
+    cache = work / "first_run_cache"
+    shutil.copytree(built, cache / built.name)
+    first_env = {**env, "GROUNDSIM_CACHE": str(cache)}
+    command = [groundsim_of(sys.executable), "run", str(SOFT), "--no-plots"]
+    start = time.perf_counter()
+    kib = peak_kib([*command, "--out", str(work / "first_run")], first_env)
+    wall = time.perf_counter() - start
+    return wall, kib / 1024
 
 
 if __name__ == "__main__":

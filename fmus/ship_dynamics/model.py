@@ -22,24 +22,21 @@ from __future__ import annotations
 import math
 from collections import OrderedDict
 from collections.abc import Callable, Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..common.variables import ParameterError
-from .fluid_memory import (
-    DEFAULT_FIT_TOLERANCE,
-    DEFAULT_MAX_ORDER,
-    FluidMemory,
-    build_fluid_memory,
-)
-from .hydro_database import HydroDatabase
 from .hydrodynamics import (
     HydroCoefficients,
     cross_flow_integrals,
     derive_coefficients,
 )
 from .parameters import OUTPUT_NAMES
+
+if TYPE_CHECKING:  # imported where potential flow is built: a constant-hydrodynamics run
+    from .fluid_memory import FluidMemory  # (every rock example) never loads either module
+    from .hydro_database import HydroDatabase
 
 #: (contact_force, contact_point, external_force, external_moment), body frame, optionally
 #: followed by the further contacts as a sequence of (force, point) pairs
@@ -96,6 +93,8 @@ class ShipModel:
                     "with ship_model(parameters), which loads 'hydrodynamic_database' or "
                     "computes it from the hull"
                 )
+            from .fluid_memory import DEFAULT_FIT_TOLERANCE, DEFAULT_MAX_ORDER, build_fluid_memory
+
             added_lon, added_lat = _added_mass_blocks(hydro_database, p)
             self.fluid_memory = build_fluid_memory(
                 hydro_database,

@@ -42,12 +42,14 @@ _MISS = (math.inf, -1)
 
 class _PanelTable:
     """What the ray test needs of every panel of a mesh, computed once in array passes:
-    bounding spheres (centre, padded squared radius) and corner + edge vectors."""
+    bounding spheres (centre, padded squared radius) and corner + edge vectors (``rows``,
+    (n, 9): a block turns its own into Python tuples on its first test, as most blocks of a
+    grid are never visited)."""
 
-    def __init__(self, mesh: HullMesh) -> None:
+    def __init__(self, mesh: HullMesh, corners: tuple[np.ndarray, ...] | None = None) -> None:
         # per corner, not as an (n, 3, 3) array: numpy's reductions over a short middle axis
         # cost 10-20x the same sums written out (the same operations in the same order)
-        v0, v1, v2 = corners = panel_corners(mesh)
+        v0, v1, v2 = corners = corners or panel_corners(mesh)
         centre = (v0 + v1 + v2) / 3.0
         squared = []
         for v in corners:
@@ -58,7 +60,7 @@ class _PanelTable:
         self.centre = centre
         # padded so that round-off in the sphere test can never drop a panel the exact test hits
         self.radius2 = (radius * (1.0 + 1e-7) + 1e-9) ** 2
-        self.corners = list(map(tuple, np.hstack((v0, v1 - v0, v2 - v0)).tolist()))
+        self.rows = np.hstack((v0, v1 - v0, v2 - v0))
 
 
 def panel_corners(mesh: HullMesh) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -116,8 +118,7 @@ class _Panels:
         # times the distance; 1e-12 (|c|^2 + |o|^2) bounds it for distances up to 100 m, and
         # beyond the radius (a few panel edges) no panel is kept anyway. |o|^2 comes per ray.
         self.radius2 = table.radius2[index] + 1e-12 * np.einsum("ij,ij->i", centre, centre)
-        corners = table.corners
-        self.corners = [corners[k] for k in self._ids]
+        self.corners = list(map(tuple, table.rows[index].tolist()))
 
     def nearest(
         self, ox: float, oy: float, oz: float, dx: float, dy: float, dz: float
@@ -257,7 +258,7 @@ class ContactGrid:
         self._hi = tuple(float(c) for c in self.upper)
         nx, ny, nz = self.shape
         # bin each panel into every block its bounding box (padded by a tiny margin) overlaps
-        v0, v1, v2 = panel_corners(mesh)
+        v0, v1, v2 = corners = panel_corners(mesh)
         pad = 1e-9 * float(np.max(hi - lo))
         bmin = np.floor((np.minimum(np.minimum(v0, v1), v2) - pad - lo) / h).astype(np.int64)
         bmax = np.floor((np.maximum(np.maximum(v0, v1), v2) + pad - lo) / h).astype(np.int64)
@@ -278,7 +279,7 @@ class ContactGrid:
         flat, owner = flat[order], owner[order]
         keys, first = np.unique(flat, return_index=True)
         bounds = np.append(first, len(flat))
-        table = _PanelTable(mesh)
+        table = _PanelTable(mesh, corners)
         self._blocks: dict[int, _Panels] = {
             int(key): _Panels(table, owner[bounds[i] : bounds[i + 1]]) for i, key in enumerate(keys)
         }

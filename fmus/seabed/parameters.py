@@ -224,12 +224,20 @@ VARIABLES: tuple[Variable, ...] = PARAMETERS + INPUTS + OUTPUTS
 #: written in passes; 242 in whole-array passes, 460 before the tables stopped copying the
 #: centroids; a run that finds them on disk builds neither them nor the mesh)
 SOIL_BYTES_PER_PANEL = 190
-#: rock: one occupied block of the contact grid (a panel set of ten small arrays and its key)
-GRID_BYTES_PER_BLOCK = 1300
-#: rock: one panel listed in one block: 80 kept, about 90 more while the panels are binned
-GRID_BYTES_PER_ENTRY = 170
-#: rock: per panel while binning (corner coordinates, block index ranges)
-GRID_BYTES_PER_PANEL = 130
+# The grid constants are least-squares fits (relative error) of the contact grid's peak and of
+# what it keeps, over 27 builds (9 464 to 284 568 panels, automatic and given block sizes of
+# 0.25 to 10 m), each raised by 10 %: the estimates are 0.94-1.29 (peak) and 1.03-1.23 (kept)
+# times every measured figure.
+#: rock: one occupied block of the contact grid (its panel set and its key), at the build's peak
+GRID_BYTES_PER_BLOCK = 290
+#: rock: one panel listed in one block (its index, and the binning's arrays), at the peak
+GRID_BYTES_PER_ENTRY = 105
+#: rock: per panel at the peak: the ray test's bounding spheres and corner rows, and the
+#: corner coordinates and block index ranges of the binning (a block makes the Python tuples
+#: of its exact test on its first ray: not counted)
+GRID_BYTES_PER_PANEL = 360
+#: ... and what the built grid keeps, per block, per listed panel and per panel
+GRID_KEPT_BYTES = (270, 18, 97)
 #: occupied blocks ~ (a + b x panel edge / block edge) x hull surface / block edge^2: 1.5 for
 #: blocks larger than the panels, up to 2.5 for blocks a sixth of a panel (a slanted panel's
 #: bounding box reaches more blocks than the surface crosses)
@@ -302,11 +310,13 @@ def estimated_mesh_bytes(parameters: Mapping[str, Any]) -> MeshEstimate:
     )
     if p.get("rock_contact_search") != "surface":
         return MeshEstimate(panels, mesh_peak, contact, max(mesh_peak, kept + contact), h, blocks)
-    # the underside height field, built after the grid (contact_search.Underside, FlankSearch)
+    # the underside height field, built after the grid (contact_search.Underside, FlankSearch),
+    # beside what the grid keeps (the grid's binning arrays are gone by then)
+    per_block, per_entry, per_panel_kept = GRID_KEPT_BYTES
+    grid_kept = per_block * blocks + per_entry * entries + per_panel_kept * panels
     g = float(p["contact_surface_spacing"])
     nodes = ((length + bulb) / g + 5.0) * (breadth / g + 5.0)
     base, per_panel = UNDERSIDE_CHUNK_BYTES
     peak = max(UNDERSIDE_PEAK_BYTES_PER_NODE * nodes, base + per_panel * panels)
-    total = max(mesh_peak, kept + contact + max(peak, UNDERSIDE_BYTES_PER_NODE * nodes))
-    contact += UNDERSIDE_BYTES_PER_NODE * nodes
-    return MeshEstimate(panels, mesh_peak, contact, total, h, blocks)
+    contact = max(contact, grid_kept + max(peak, UNDERSIDE_BYTES_PER_NODE * nodes))
+    return MeshEstimate(panels, mesh_peak, contact, max(mesh_peak, kept + contact), h, blocks)

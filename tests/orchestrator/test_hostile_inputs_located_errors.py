@@ -133,8 +133,8 @@ def test_a_mesh_too_fine_for_memory_is_refused_with_the_estimate() -> None:
         in message
     )
     assert "GiB of memory, above the limit of 4 GiB (GROUNDSIM_MAX_MESH_BYTES)" in message
-    assert "allowed: mesh_resolution >= 0.07 m for this hull" in message
-    data["seabed"]["mesh_resolution"] = 0.07  # what the message allows is allowed
+    assert "allowed: mesh_resolution >= 0.074 m for this hull" in message
+    data["seabed"]["mesh_resolution"] = 0.074  # what the message allows is allowed
     parse_scenario(data, ROCK)
 
 

@@ -87,6 +87,11 @@ CULL_BLOCK = 24
 #: tests a few hundred boxes, not every block of a 600k-panel hull
 CULL_SUPER = 32
 
+#: most panels in one BLAS dot product of the reaction's sums: OpenBLAS splits a dot product of
+#: more than 10 000 elements over its threads (in another order), and its worker thread then
+#: spins between calls, doubling the CPU time of a step at rest on a gentle slope for no gain
+DOT_CHUNK = 10_000
+
 _ZERO_INDEX = np.zeros(1, dtype=np.intp)
 #: corner k+1 of each corner k of a triangle: the far ends of its three edges
 _NEXT_CORNER = np.array((1, 2, 0))
@@ -440,6 +445,18 @@ def buried_part(
         extents += [points.min(axis=0), points.max(axis=0)]
     x_lo, x_hi, y_lo, y_hi = extents
     return fraction, x_lo, x_hi, y_lo, y_hi, mean_depth
+
+
+def _panel_dot(a: np.ndarray, b: np.ndarray) -> Any:
+    """``a @ b`` of two per-panel vectors, summed over chunks of at most ``DOT_CHUNK`` panels
+    (``a @ b`` itself, bit for bit, up to that many): every BLAS call stays on one thread."""
+    n = a.shape[0]
+    if n <= DOT_CHUNK:
+        return a @ b
+    total = a[:DOT_CHUNK] @ b[:DOT_CHUNK]
+    for s in range(DOT_CHUNK, n, DOT_CHUNK):
+        total += a[s : s + DOT_CHUNK] @ b[s : s + DOT_CHUNK]
+    return total
 
 
 def _cross_into(
@@ -1032,9 +1049,12 @@ class SoftSeabed:
         rx, ry, rz = out["r"]
         area = out["area"]
         force = np.array((fx.sum(), fy.sum(), fz.sum()))
-        moment = np.array((ry @ fz - rz @ fy, rz @ fx - rx @ fz, rx @ fy - ry @ fx))
+        dot = _panel_dot
+        moment = np.array(
+            (dot(ry, fz) - dot(rz, fy), dot(rz, fx) - dot(rx, fz), dot(rx, fy) - dot(ry, fx))
+        )
         total_area = area.sum()
-        point = np.array((area @ rx, area @ ry, area @ rz)) / total_area
+        point = np.array((dot(area, rx), dot(area, ry), dot(area, rz))) / total_area
         return force, moment, float(geo["h_low"].max()), point, True
 
     def velocity_jacobian(
@@ -1131,7 +1151,7 @@ class SoftSeabed:
         c[0:3, 0:3] += fric.sum() * np.eye(3)
         c[0:3, 3:6] -= fr_cross
         c[3:6, 0:3] += fr_cross
-        c[3:6, 3:6] += (fric @ np.einsum("ij,ij->i", r, r)) * np.eye(3)
+        c[3:6, 3:6] += _panel_dot(fric, np.einsum("ij,ij->i", r, r)) * np.eye(3)
         c[3:6, 3:6] -= (fric[:, None] * r).T @ r
         c -= p3
         return -c

@@ -28,7 +28,7 @@ import numpy as np
 
 from ..common.cache import cache_root, prune_entries
 from ..common.frames import point_velocity, rotation_body_to_earth
-from ..common.hull import build_hull_mesh, hull_key
+from ..common.hull import build_hull_mesh, hull_cache_key, hull_key
 from ..common.hull_mesh import HullMesh
 from ..common.rock_geometry import Rock, rock_shape
 from ..common.variables import ParameterError, check_parameters
@@ -159,8 +159,8 @@ SOIL_DISK_CACHE_MIN_PANELS = 100_000
 SOIL_DISK_CACHE_ENTRIES = 8
 #: counted up when the tables' layout changes (their formulas change the source hash)
 SOIL_CACHE_FORMAT = 1
-#: the sources a generated hull's tables are computed by (their bytes are part of the key)
-_SOIL_SOURCES = (Path(__file__).resolve().parents[1] / "common", Path(__file__).resolve().parent)
+#: the source the tables are computed by beside the hull generator's (its bytes are in the key)
+_SOIL_SOURCE = Path(__file__).resolve().parent / "soft_soil.py"
 
 
 def soil_cache_dir() -> Path:
@@ -169,19 +169,16 @@ def soil_cache_dir() -> Path:
 
 
 def soil_cache_key(parameters: Mapping[str, Any]) -> str | None:
-    """SHA-256 (hex) of everything a generated hull's soft-bed tables depend on: the hull
-    parameters, ``soil_strip_length``, the source of the hull generator and the tables
-    (``fmus/common`` and ``soft_soil.py``) and ``SOIL_CACHE_FORMAT``; None for a hull read
+    """SHA-256 (hex) of everything a generated hull's soft-bed tables depend on: the hull's
+    own key (``hull_cache_key``: its parameters and the generator's source), ``soil_strip_length``,
+    the source of the tables (``soft_soil.py``) and ``SOIL_CACHE_FORMAT``; None for a hull read
     from a mesh or offsets file (built at every run: the file may change)."""
-    if str(parameters["hull_mesh_file"]) or str(parameters["hull_offsets_file"]):
+    hull = hull_cache_key(parameters)
+    if hull is None:
         return None
-    digest = hashlib.sha256()
-    digest.update(f"groundsim-soil-panels-v{SOIL_CACHE_FORMAT}\n".encode())
-    digest.update(repr(hull_key(parameters)).encode())
+    digest = hashlib.sha256(f"groundsim-soil-panels-v{SOIL_CACHE_FORMAT}\n{hull}\n".encode())
     digest.update(repr(float(parameters["soil_strip_length"])).encode())
-    common, seabed = _SOIL_SOURCES
-    for path in sorted(common.glob("*.py")) + [seabed / "soft_soil.py"]:
-        digest.update(path.name.encode() + b"\n" + path.read_bytes())
+    digest.update(_SOIL_SOURCE.read_bytes())
     return digest.hexdigest()
 
 

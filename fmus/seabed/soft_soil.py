@@ -85,7 +85,7 @@ CULL_BLOCK = 24
 #: cull blocks per super-block: a second, coarser level of boxes tested first, so a pose
 #: tests a few hundred boxes, not every block of a 600k-panel hull
 CULL_SUPER = 32
-#: panels per pass of ``SoilPanels``' table build, a multiple of ``CULL_BLOCK``
+#: panels per pass of ``SoilPanels``' table build (rounded down to whole ``CULL_BLOCK`` blocks)
 TABLE_CHUNK = CULL_BLOCK * 1365
 
 #: most panels in one BLAS dot product of the reaction's sums: OpenBLAS splits a dot product of
@@ -566,8 +566,8 @@ class SoilPanels:
         parameters: Mapping[str, Any],
     ) -> SoilPanels:
         """The tables from the corners and ``geometry(rows)`` = (areas, normals, centroids)
-        of the mesh panels ``rows``, written in passes of ``TABLE_CHUNK`` panels (a multiple
-        of ``CULL_BLOCK``, so every cull block lies in one pass): whole-array passes held
+        of the mesh panels ``rows``, written in passes of ``TABLE_CHUNK`` panels (rounded down to
+        whole ``CULL_BLOCK`` blocks, so every cull block lies in one pass): whole-array passes held
         (m, 3, 3) temporaries of 41 MiB each on the examples' 600k-panel hull."""
         vertices = np.asarray(vertices, dtype=float)
         triangles = np.asarray(triangles)
@@ -603,8 +603,9 @@ class SoilPanels:
         n_b = (n_panels + CULL_BLOCK - 1) // CULL_BLOCK
         starts = np.arange(n_b) * CULL_BLOCK
         lo_box, hi_box = np.empty((n_b, 3)), np.empty((n_b, 3))
-        for first in range(0, n_panels, TABLE_CHUNK):
-            part = slice(first, min(first + TABLE_CHUNK, n_panels))
+        chunk = max(TABLE_CHUNK // CULL_BLOCK, 1) * CULL_BLOCK  # whole cull blocks per pass
+        for first in range(0, n_panels, chunk):
+            part = slice(first, min(first + chunk, n_panels))
             rows = order[part]
             areas[part], normals[part], table[part, 0:3] = geometry(rows)
             corner = vertices[triangles[rows]]  # (k, 3, 3), internal order

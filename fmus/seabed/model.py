@@ -308,7 +308,7 @@ class SeabedModel:
         nu = np.asarray(nu, dtype=float)
         if self.soil is None:
             return self._evaluate_rock(north, east, down, rotation, nu)
-        return self._evaluate_soft(north, east, down, rotation, nu, nu_dot)
+        return self._evaluate_soft(rotation, np.array([north, east, down]), nu, nu_dot)
 
     def _evaluate_rock(
         self, north: float, east: float, down: float, rotation: np.ndarray, nu: np.ndarray
@@ -335,14 +335,11 @@ class SeabedModel:
 
     def _evaluate_soft(
         self,
-        north: float,
-        east: float,
-        down: float,
         rotation: np.ndarray,
+        position: np.ndarray,
         nu: np.ndarray,
         nu_dot: np.ndarray | None,
     ) -> SeabedOutputs:
-        position = np.array([north, east, down])
         acc = self._nu_dot if nu_dot is None else np.asarray(nu_dot, dtype=float)
         force, moment, penetration, point, in_contact = self.soil.evaluate(
             rotation, position, nu, acc
@@ -388,10 +385,7 @@ class SeabedModel:
             )
         self._power = float(out.soil_force @ nu[:3] + out.soil_moment @ nu[3:])
         self._nu_prev = nu.tolist()
-        if self._jacobian is not None and out.in_contact:  # touching the soil at the start
-            self._update_damping(*_earth_pose(eta), nu, out)
-        else:
-            self.damping = _NO_DAMPING
+        self._update_damping(*_earth_pose(eta), nu, out)  # touching the soil at the start?
         return out
 
     def _update_damping(
@@ -413,12 +407,12 @@ class SeabedModel:
         started = self._nu_prev is not None
         if started and dt > 0.0:
             self._nu_dot = (nu - np.array(self._nu_prev)) / dt
-        out = self.evaluate(eta, nu)
+        rotation, position = _earth_pose(eta)  # once for the reaction, history and damping
+        out = self._evaluate_soft(rotation, position, nu, None)
         power = float(out.soil_force @ nu[:3] + out.soil_moment @ nu[3:])
         if started:
             self.soil_work -= 0.5 * (self._power + power) * dt
         self._power = power
-        rotation, position = _earth_pose(eta)
         self.soil.commit(rotation, position, nu, self._nu_dot, dt)
         self._nu_prev = nu.tolist()
         self._update_damping(rotation, position, nu, out)

@@ -228,14 +228,11 @@ SOIL_BYTES_PER_PANEL = 190
 # what it keeps, over 27 builds (9 464 to 284 568 panels, automatic and given block sizes of
 # 0.25 to 10 m), each raised by 10 %: the estimates are 0.94-1.29 (peak) and 1.03-1.23 (kept)
 # times every measured figure.
-#: rock: one occupied block of the contact grid (its panel set and its key), at the build's peak
-GRID_BYTES_PER_BLOCK = 290
-#: rock: one panel listed in one block (its index, and the binning's arrays), at the peak
-GRID_BYTES_PER_ENTRY = 105
-#: rock: per panel at the peak: the ray test's bounding spheres and corner rows, and the
-#: corner coordinates and block index ranges of the binning (a block makes the Python tuples
-#: of its exact test on its first ray: not counted)
-GRID_BYTES_PER_PANEL = 360
+#: rock: bytes at the grid build's peak per occupied block (its panel set and its key), per
+#: panel listed in one block (its index, and the binning's arrays) and per panel (the ray
+#: test's bounding spheres and corner rows, the binning's corner coordinates and block index
+#: ranges; a block makes the Python tuples of its exact test on its first ray: not counted)
+GRID_PEAK_BYTES = (290, 105, 360)
 #: ... and what the built grid keeps, per block, per listed panel and per panel
 GRID_KEPT_BYTES = (270, 18, 97)
 #: occupied blocks ~ (a + b x panel edge / block edge) x hull surface / block edge^2: 1.5 for
@@ -303,17 +300,16 @@ def estimated_mesh_bytes(parameters: Mapping[str, Any]) -> MeshEstimate:
     blocks = min((a + b * ratio) * area / h**2, grid_blocks(h))
     a, b = GRID_ENTRIES_FACTOR
     entries = (a + b * min(ratio, 3.0)) * panels * (ratio + 1.0) ** 2
-    contact = (
-        GRID_BYTES_PER_BLOCK * blocks
-        + GRID_BYTES_PER_ENTRY * entries
-        + GRID_BYTES_PER_PANEL * panels
-    )
+
+    def grid_bytes(per: tuple[int, int, int]) -> float:  # per block, listed panel, panel
+        return per[0] * blocks + per[1] * entries + per[2] * panels
+
+    contact = grid_bytes(GRID_PEAK_BYTES)
     if p.get("rock_contact_search") != "surface":
         return MeshEstimate(panels, mesh_peak, contact, max(mesh_peak, kept + contact), h, blocks)
     # the underside height field, built after the grid (contact_search.Underside, FlankSearch),
     # beside what the grid keeps (the grid's binning arrays are gone by then)
-    per_block, per_entry, per_panel_kept = GRID_KEPT_BYTES
-    grid_kept = per_block * blocks + per_entry * entries + per_panel_kept * panels
+    grid_kept = grid_bytes(GRID_KEPT_BYTES)
     g = float(p["contact_surface_spacing"])
     nodes = ((length + bulb) / g + 5.0) * (breadth / g + 5.0)
     base, per_panel = UNDERSIDE_CHUNK_BYTES

@@ -68,5 +68,4 @@ class ShipDynamics(GroundsimSlave):
             self.model.advance(step_size, x[12], x[13], loads, damping=matrix)
         else:
             self.model.advance(step_size, x[12], x[13], loads)
-        for ref, x in zip(self._out, self.model.output_values()):
-            v[ref] = x
+        self.update_outputs()
